@@ -1,0 +1,1 @@
+"""Exact arithmetic: Q(s) rational functions and towers of quadratic extensions."""

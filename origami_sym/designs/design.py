@@ -1,0 +1,180 @@
+"""A parallelogram origami design: four reference crease vectors t1r..t4r.
+
+Validation follows Section 2.1: eq:tangentsConstraints (no three adjacent
+creases coplanar), eq:selfConstraint (no self-intersecting panels) and
+eq:bravaisConstraints (u0, v0 in the e1-e2 plane, right-handed). Exact designs
+are checked without floating point (the quadratic tower decides every zero
+test); a design with Float entries is accepted but marked inexact.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import mpmath
+import sympy as sp
+
+from origami_sym.errors import DesignError, InexactDesignError
+
+TRIPLES = ((1, 2, 3), (2, 3, 4), (3, 4, 1), (4, 1, 2))  # eq:MVPreserve
+_FLOAT_REL_TOL = 1e-12
+
+
+def triple(a, b, c):
+    """a . (b x c) for SymPy 3-vectors."""
+    return sp.Matrix(a).dot(sp.Matrix(b).cross(sp.Matrix(c)))
+
+
+@dataclass(frozen=True)
+class Design:
+    """Reference crease vectors ``t_r[0..3]`` = t1r..t4r (SymPy 3x1 matrices).
+
+    Construct with :func:`Design.from_vectors` (validates) or a preset from
+    :mod:`origami_sym.designs.presets`.
+    """
+
+    t_r: tuple
+    label: str = "vectors"
+    parameters: dict = field(default_factory=dict, compare=False)
+
+    @classmethod
+    def from_vectors(cls, t1, t2, t3, t4, label="vectors", parameters=None, validate=True):
+        vecs = []
+        for i, t in enumerate((t1, t2, t3, t4), start=1):
+            if isinstance(t, str):
+                raise DesignError("input", f"t{i}r is a string; parse it first", value=t)
+            try:
+                m = sp.Matrix([sp.sympify(x) for x in t])
+            except (TypeError, sp.SympifyError) as exc:
+                raise DesignError("input", f"t{i}r must be three real numbers", value=t) from exc
+            if m.shape != (3, 1):
+                raise DesignError("input", f"t{i}r must have exactly 3 components", value=list(t))
+            for x in m:
+                if not x.is_number or x.is_real is False or x.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+                    raise DesignError("input", f"t{i}r has a non-real or non-finite entry", value=x)
+            vecs.append(m)
+        design = cls(tuple(vecs), label=label, parameters=dict(parameters or {}))
+        if validate:
+            design.validate()
+        return design
+
+    # basic properties ---------------------------------------------------------
+    @property
+    def exact(self) -> bool:
+        return not any(x.has(sp.Float) for t in self.t_r for x in t)
+
+    def require_exact(self, what="exact verification"):
+        if not self.exact:
+            raise InexactDesignError(
+                f"{what} refused: design '{self.label}' has floating-point entries "
+                f"{[str(x) for t in self.t_r for x in t if x.has(sp.Float)][:3]}; "
+                "enter them exactly (integers, fractions like 1/3, sqrt(2), cos(pi/5)) "
+                "or use the sampled/numeric tier"
+            )
+
+    @property
+    def u0(self):
+        return self.t_r[0] - self.t_r[2]
+
+    @property
+    def v0(self):
+        return self.t_r[1] - self.t_r[3]
+
+    def V_r(self, ijk):
+        i, j, k = ijk
+        return triple(self.t_r[i - 1], self.t_r[j - 1], self.t_r[k - 1])
+
+    @cached_property
+    def floats(self):
+        """The reference vectors as a (4, 3) list of Python floats."""
+        return [[float(sp.N(x, 30)) for x in t] for t in self.t_r]
+
+    def exact_strings(self):
+        return [[str(x) for x in t] for t in self.t_r]
+
+    # validation -----------------------------------------------------------------
+    def _sign(self, expr, scale):
+        """-1, 0, +1; exact for exact designs, relative tolerance for Float designs."""
+        expr = sp.sympify(expr)
+        if self.exact:
+            from origami_sym.algebra.numbers import to_tower
+            from origami_sym.algebra.tower import Tower
+
+            if to_tower(expr, Tower()).is_zero():
+                return 0
+            with mpmath.workdps(50):
+                value = sp.N(expr, 50)
+            return 1 if value > 0 else -1
+        value = float(sp.N(expr, 20))
+        if abs(value) <= _FLOAT_REL_TOL * scale:
+            return 0
+        return 1 if value > 0 else -1
+
+    def validate(self):
+        norms = [float(sp.N(t.norm(), 20)) for t in self.t_r]
+        for i, n in enumerate(norms, start=1):
+            if n == 0.0 or self._sign(self.t_r[i - 1].dot(self.t_r[i - 1]), 1.0) == 0:
+                raise DesignError("input", f"t{i}r is the zero vector", hint="every crease needs a length")
+        scale3 = max(norms) ** 3
+        signs = {}
+        for ijk in TRIPLES:
+            sgn = self._sign(self.V_r(ijk), scale3)
+            if sgn == 0:
+                i, j, k = ijk
+                raise DesignError(
+                    "eq:tangentsConstraints",
+                    f"t{i}r . (t{j}r x t{k}r) = 0: creases t{i}, t{j}, t{k} are coplanar, "
+                    "so the cell is flat or degenerate at that vertex",
+                    value=0 if self.exact else float(sp.N(self.V_r(ijk))),
+                    hint="fold the reference state partly (choose fold strictly between 0 and pi) "
+                    "or use a non-Euclidean vertex",
+                )
+            signs[ijk] = sgn
+        self._check_self_intersection(scale3)
+        self._check_bravais(max(norms) ** 2)
+        return signs
+
+    def _check_self_intersection(self, scale3):
+        # a t1 + b t2 + c t3 + d t4 = 0 has the 1-D solution space spanned by
+        # n = (V_234, -V_134, V_124, -V_123); triangles conv{0,ti,tj} and
+        # conv{0,tk,tl} meet away from 0 iff the relation can be written with
+        # nonnegative weights on both sides.
+        t1, t2, t3, t4 = self.t_r
+        n = [triple(t2, t3, t4), -triple(t1, t3, t4), triple(t1, t2, t4), -triple(t1, t2, t3)]
+        sg = [self._sign(x, scale3) for x in n]
+        for (i, j), (k, l) in (((1, 2), (3, 4)), ((1, 4), (2, 3))):
+            si, sj, sk, sl = sg[i - 1], sg[j - 1], sg[k - 1], sg[l - 1]
+            if si == sj and sk == sl and si == -sk and si != 0:
+                raise DesignError(
+                    "eq:selfConstraint",
+                    f"panels conv(0, t{i}r, t{j}r) and conv(0, t{k}r, t{l}r) intersect away from the vertex "
+                    f"(a t{i} + b t{j} = c t{k} + d t{l} with a, b, c, d > 0)",
+                    value=[float(sp.N(x)) for x in n],
+                    hint="reorder the creases counterclockwise around the vertex or reduce the sector angles",
+                )
+
+    def _check_bravais(self, scale2):
+        u0, v0 = self.u0, self.v0
+        for name, vec in (("u0 = t1r - t3r", u0), ("v0 = t2r - t4r", v0)):
+            if self._sign(vec[2], scale2 ** 0.5) != 0:
+                raise DesignError(
+                    "eq:bravaisConstraints",
+                    f"{name} must lie in the e1-e2 plane but its e3 component is nonzero",
+                    value=vec[2] if self.exact else float(sp.N(vec[2])),
+                    hint="place the vertex with origami_sym.designs.frame.to_bravais_frame "
+                    "(or pass frame='auto' / use a preset)",
+                )
+        area = u0[0] * v0[1] - u0[1] * v0[0]
+        sgn = self._sign(area, scale2)
+        if sgn <= 0:
+            raise DesignError(
+                "eq:bravaisConstraints",
+                "e3 . (u0 x v0) must be > 0 (right-handed lattice)" if sgn < 0 else "u0 and v0 are parallel",
+                value=area if self.exact else float(sp.N(area)),
+                hint="list the creases counterclockwise seen from +e3, or use to_bravais_frame",
+            )
+
+    def __str__(self):
+        rows = ", ".join(f"t{i + 1}r={list(t)}" for i, t in enumerate(self.t_r))
+        return f"{self.label}: {rows}"

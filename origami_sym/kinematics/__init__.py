@@ -1,0 +1,1 @@
+"""Kinematics: the exact and numeric mechanism of Appendix A and the interval."""

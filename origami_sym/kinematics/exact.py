@@ -1,0 +1,181 @@
+"""The exact mechanism t_i(theta) of Appendix A in the quadratic tower.
+
+Construction (eq:fixVectors - eq:MechConstruct2), with s = tan(theta/2):
+
+* t1d = t1r, t4d = t4r (eq:fixVectors);
+* t3d(theta) = R_{t4r}(theta) t3r (eq:getDefCreases), rational in s;
+* t2d(gamma) = R_{t1r}(gamma) t2r = P t2r + cos(gamma) (t2r - P t2r) + sin(gamma) (t1r/|t1r| x t2r),
+  so f_comp (eq:fcompCompat) reads  b cos(gamma) + c sin(gamma) = d  with
+  b = (t2r - P t2r).t3d, c = (t1r/|t1r| x t2r).t3d, d = t2r.t3r - (P t2r).t3d.
+  Its solutions are cos(gamma) = (b d + c w)/(b^2 + c^2), sin(gamma) = (c d - b w)/(b^2 + c^2)
+  with w^2 = Delta = b^2 + c^2 - d^2. At theta = 0, d = b and Delta = c^2, so gamma(0) = 0
+  exactly when w(0) = c(0): the branch is w = sign(c(0)) sqrt(Delta). Since
+  dDelta/dgamma-type degeneracy Delta = 0 happens only where the two roots merge (there
+  V_123 = |t1r| df_comp/dgamma = 0), this branch is continuous on the whole interval.
+* R0(theta) (eq:MechConstruct1-2): with u_d = t1d - t3d, v_d = t2d - t4d, n = u_d x v_d,
+  R0 maps (u_d/|u_d|, n/|n|) to (u0/|u0|, e3). Gauge: u(theta) stays parallel to u0; any
+  other choice differs by a rotation about e3 (it changes Gamma, M, K, not the physics).
+
+The tower levels are: design constants, then ``w`` (= sqrt(Delta), unless Delta is a
+square), ``|u|`` and ``A = e3.(u x v) = |u_d x v_d|``.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import sympy as sp
+
+from origami_sym.algebra.numbers import numeric_sign, to_tower
+from origami_sym.algebra.tower import Elem, Tower
+from origami_sym.designs.design import TRIPLES, Design
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def scale(c, a):
+    return [c * x for x in a]
+
+
+def add(a, b):
+    return [x + y for x, y in zip(a, b)]
+
+
+def sub(a, b):
+    return [x - y for x, y in zip(a, b)]
+
+
+class ExactMechanism:
+    """Exact t_i(theta), t_i'(theta) and derived quantities for an exact design."""
+
+    def __init__(self, design: Design):
+        design.require_exact("the exact mechanism")
+        self.design = design
+        self.tower = T = Tower()
+        self.t_r = [[to_tower(x, T, where=f"t{i + 1}r entry") for x in t] for i, t in enumerate(design.t_r)]
+        t1, t2, t3, t4 = self.t_r
+        self.norm_t1 = T.sqrt(dot(t1, t1), "n1", "constant", numeric_sign)
+        self.norm_t4 = T.sqrt(dot(t4, t4), "n4", "constant", numeric_sign)
+        u0 = sub(t1, t3)
+        self.norm_u0 = T.sqrt(dot(u0, u0), "nu0", "constant", numeric_sign)
+        self.f1 = scale(self.norm_u0.inverse(), u0)
+        self.f3 = [T.zero(), T.zero(), T.one()]
+        self.f2 = cross(self.f3, self.f1)
+        self._build_dynamic()
+
+    # Appendix A ------------------------------------------------------------------
+    def _build_dynamic(self):
+        T = self.tower
+        t1, t2, t3, t4 = self.t_r
+        cos_t, sin_t = T.cos_theta(), T.sin_theta()
+        p4 = scale(dot(t3, t4) / dot(t4, t4), t4)
+        side4 = scale(self.norm_t4.inverse(), cross(t4, t3))
+        self.t3d = add(add(p4, scale(cos_t, sub(t3, p4))), scale(sin_t, side4))
+
+        p1 = scale(dot(t2, t1) / dot(t1, t1), t1)
+        perp1 = sub(t2, p1)
+        side1 = scale(self.norm_t1.inverse(), cross(t1, t2))
+        b = dot(perp1, self.t3d)
+        c = dot(side1, self.t3d)
+        d = dot(t2, t3) - dot(p1, self.t3d)
+        self.gamma_coefficients = (b, c, d)
+        self.Delta = b * b + c * c - d * d
+        sign_c0 = numeric_sign(c)
+        self.w = T.sqrt(self.Delta, "w", "theta", lambda cand: sign_c0 * numeric_sign(cand))
+        bc = (b * b + c * c).inverse()
+        self.cos_gamma = (b * d + c * self.w) * bc
+        self.sin_gamma = (c * d - b * self.w) * bc
+        self.t2d = add(add(p1, scale(self.cos_gamma, perp1)), scale(self.sin_gamma, side1))
+
+        self.t_d = [t1, self.t2d, self.t3d, t4]
+        u_d, v_d = sub(t1, self.t3d), sub(self.t2d, t4)
+        n = cross(u_d, v_d)
+        self.u_sq = dot(u_d, u_d)
+        self.v_sq = dot(v_d, v_d)
+        self.norm_u = T.sqrt(self.u_sq, "norm_u", "theta", numeric_sign)
+        self.A = T.sqrt(dot(n, n), "A", "theta", numeric_sign)
+        inv_u, inv_A = self.norm_u.inverse(), self.A.inverse()
+        e1 = scale(inv_u, u_d)
+        e3 = scale(inv_A, n)
+        e2 = cross(e3, e1)
+        # t_i(theta) = R0 t_i^d = sum_k (e_k . t_i^d) f_k  (eq:MechConstruct1)
+        self.t = [
+            add(add(scale(dot(e1, td), self.f1), scale(dot(e2, td), self.f2)), scale(dot(e3, td), self.f3))
+            for td in self.t_d
+        ]
+
+    # derived quantities ----------------------------------------------------------
+    @cached_property
+    def dt(self):
+        """t_i'(theta), i = 1..4."""
+        return [[x.d_dtheta() for x in t] for t in self.t]
+
+    @property
+    def u(self):
+        return sub(self.t[0], self.t[2])
+
+    @property
+    def v(self):
+        return sub(self.t[1], self.t[3])
+
+    @cached_property
+    def du(self):
+        return sub(self.dt[0], self.dt[2])
+
+    @cached_property
+    def dv(self):
+        return sub(self.dt[1], self.dt[3])
+
+    def V(self, ijk):
+        """V_ijk(theta) = t_i . (t_j x t_k), computed from t^d (rotation invariant)."""
+        i, j, k = ijk
+        return dot(self.t_d[i - 1], cross(self.t_d[j - 1], self.t_d[k - 1]))
+
+    @cached_property
+    def gamma_prime(self):
+        """eq:gammaPrime: gamma' = |t1r|/|t4r| V_234/V_123 (on t^d)."""
+        return self.norm_t1 / self.norm_t4 * self.V((2, 3, 4)) / self.V((1, 2, 3))
+
+    @cached_property
+    def u_dot_du(self):
+        return dot(self.du, self.u)
+
+    @cached_property
+    def v_dot_dv(self):
+        return dot(self.dv, self.v)
+
+    @cached_property
+    def poisson_ratio(self):
+        """eq:PoissonsRatioDesign: nu = -(|v|^2/|u|^2) (u'.u)/(v'.v)."""
+        return -(self.v_sq / self.u_sq) * self.u_dot_du / self.v_dot_dv
+
+    @cached_property
+    def A_eff(self):
+        """eq:shapeTensor: the 3x2 matrix with A_eff u0~ = u, A_eff v0~ = v."""
+        u0 = [x for x in self.design.u0[:2]]
+        v0 = [x for x in self.design.v0[:2]]
+        T = self.tower
+        U0 = [[to_tower(u0[0], T), to_tower(v0[0], T)], [to_tower(u0[1], T), to_tower(v0[1], T)]]
+        det = U0[0][0] * U0[1][1] - U0[0][1] * U0[1][0]
+        inv = [[U0[1][1] / det, -U0[0][1] / det], [-U0[1][0] / det, U0[0][0] / det]]
+        cols = [self.u, self.v]
+        return [[cols[0][r] * inv[0][c] + cols[1][r] * inv[1][c] for c in range(2)] for r in range(3)]
+
+    def sign_at_reference(self, elem: Elem) -> int:
+        return numeric_sign(elem)
+
+    def reference_triple_signs(self):
+        return {ijk: numeric_sign(self.V(ijk)) for ijk in TRIPLES}
+
+    def to_theta_expr(self, elem: Elem) -> sp.Expr:
+        """A SymPy expression in theta (s -> tan(theta/2), radicals explicit)."""
+        theta = sp.Symbol("theta", real=True)
+        from origami_sym.algebra.tower import S
+
+        return elem.to_sympy().subs(S, sp.tan(theta / 2))

@@ -40,6 +40,15 @@ def to_tower(expr, tower: Tower, where: str = "entry") -> Elem:
 
 
 def _convert(expr, tower, where):
+    # SymPy trees of framed vectors repeat the same radicals many times
+    cache = tower.__dict__.setdefault("_sympy_cache", {})
+    hit = cache.get(expr)
+    if hit is None:
+        hit = cache[expr] = _convert_uncached(expr, tower, where)
+    return hit
+
+
+def _convert_uncached(expr, tower, where):
     if expr.is_Rational:
         return tower.const(expr)
     if expr.is_Add:

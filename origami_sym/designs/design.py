@@ -37,15 +37,19 @@ class Design:
     t_r: tuple
     label: str = "vectors"
     parameters: dict = field(default_factory=dict, compare=False)
+    # The vertex before :func:`~origami_sym.designs.frame.to_bravais_frame` (if it was
+    # placed by the helper): same intrinsic geometry, simpler radicals. The exact
+    # mechanism starts from it and absorbs the frame rotation into R0.
+    source: tuple | None = None
 
     @classmethod
-    def from_vectors(cls, t1, t2, t3, t4, label="vectors", parameters=None, validate=True):
+    def from_vectors(cls, t1, t2, t3, t4, label="vectors", parameters=None, validate=True, source=None):
         vecs = []
         for i, t in enumerate((t1, t2, t3, t4), start=1):
             if isinstance(t, str):
                 raise DesignError("input", f"t{i}r is a string; parse it first", value=t)
             try:
-                m = sp.Matrix([sp.sympify(x) for x in t])
+                m = sp.ImmutableMatrix([sp.sympify(x) for x in t])
             except (TypeError, sp.SympifyError) as exc:
                 raise DesignError("input", f"t{i}r must be three real numbers", value=t) from exc
             if m.shape != (3, 1):
@@ -54,7 +58,9 @@ class Design:
                 if not x.is_number or x.is_real is False or x.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
                     raise DesignError("input", f"t{i}r has a non-real or non-finite entry", value=x)
             vecs.append(m)
-        design = cls(tuple(vecs), label=label, parameters=dict(parameters or {}))
+        if source is not None:
+            source = tuple(sp.ImmutableMatrix([sp.sympify(x) for x in t]) for t in source)
+        design = cls(tuple(vecs), label=label, parameters=dict(parameters or {}), source=source)
         if validate:
             design.validate()
         return design
@@ -81,9 +87,15 @@ class Design:
     def v0(self):
         return self.t_r[1] - self.t_r[3]
 
+    @property
+    def intrinsic_vectors(self):
+        """The vectors to use for rotation-invariant quantities (simplest radicals)."""
+        return self.source if self.source is not None else self.t_r
+
     def V_r(self, ijk):
         i, j, k = ijk
-        return triple(self.t_r[i - 1], self.t_r[j - 1], self.t_r[k - 1])
+        t = self.intrinsic_vectors
+        return triple(t[i - 1], t[j - 1], t[k - 1])
 
     @cached_property
     def floats(self):
@@ -112,9 +124,10 @@ class Design:
         return 1 if value > 0 else -1
 
     def validate(self):
-        norms = [float(sp.N(t.norm(), 20)) for t in self.t_r]
+        vecs = self.intrinsic_vectors
+        norms = [float(sp.N(t.norm(), 20)) for t in vecs]
         for i, n in enumerate(norms, start=1):
-            if n == 0.0 or self._sign(self.t_r[i - 1].dot(self.t_r[i - 1]), 1.0) == 0:
+            if n == 0.0 or self._sign(vecs[i - 1].dot(vecs[i - 1]), 1.0) == 0:
                 raise DesignError("input", f"t{i}r is the zero vector", hint="every crease needs a length")
         scale3 = max(norms) ** 3
         signs = {}
@@ -132,7 +145,8 @@ class Design:
                 )
             signs[ijk] = sgn
         self._check_self_intersection(scale3)
-        self._check_bravais(max(norms) ** 2)
+        if self.source is None:  # to_bravais_frame satisfies eq:bravaisConstraints by construction
+            self._check_bravais(max(norms) ** 2)
         return signs
 
     def _check_self_intersection(self, scale3):
@@ -140,7 +154,7 @@ class Design:
         # n = (V_234, -V_134, V_124, -V_123); triangles conv{0,ti,tj} and
         # conv{0,tk,tl} meet away from 0 iff the relation can be written with
         # nonnegative weights on both sides.
-        t1, t2, t3, t4 = self.t_r
+        t1, t2, t3, t4 = self.intrinsic_vectors
         n = [triple(t2, t3, t4), -triple(t1, t3, t4), triple(t1, t2, t4), -triple(t1, t2, t3)]
         sg = [self._sign(x, scale3) for x in n]
         for (i, j), (k, l) in (((1, 2), (3, 4)), ((1, 4), (2, 3))):

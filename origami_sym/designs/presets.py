@@ -38,9 +38,10 @@ def vectors(t1, t2, t3, t4, frame="check"):
     """
     ts = tuple(sp.Matrix([sp.sympify(x) for x in t]) for t in (t1, t2, t3, t4))
     if frame == "auto":
-        Design.from_vectors(*ts, validate=False)  # shape/entry checks first
-        ts = to_bravais_frame(ts)
-    elif frame != "check":
+        source = Design.from_vectors(*ts, validate=False).t_r  # shape/entry checks first
+        return Design.from_vectors(*to_bravais_frame(source), label="vectors", parameters={"frame": frame},
+                                   source=source)
+    if frame != "check":
         raise DesignError("input", f"frame must be 'check' or 'auto', got {frame!r}")
     return Design.from_vectors(*ts, label="vectors", parameters={"frame": frame})
 
@@ -97,8 +98,7 @@ def from_sector_angles(sector_angles, lengths=(1, 1, 1, 1), fold=sp.pi / 6, bran
         "fold": str(fold),
         "branch": branch,
     }
-    Design.from_vectors(*ts, validate=False)
-    return Design.from_vectors(*to_bravais_frame(ts), label=label, parameters=params)
+    return Design.from_vectors(*to_bravais_frame(ts), label=label, parameters=params, source=ts)
 
 
 def miura(l=1, w=1, alpha=2 * sp.pi / 3, fold=sp.pi / 6):
@@ -117,8 +117,8 @@ def miura(l=1, w=1, alpha=2 * sp.pi / 3, fold=sp.pi / 6):
                           value=fold)
     design = from_sector_angles((alpha, alpha, sp.pi - alpha, sp.pi - alpha), (w, l, w, l), fold,
                                 branch=_MIURA_BRANCH, label="miura")
-    return Design(design.t_r, label="miura", parameters={"l": str(l), "w": str(w), "alpha": str(alpha),
-                                                          "fold": str(fold)})
+    return Design(design.t_r, label="miura", source=design.source,
+                  parameters={"l": str(l), "w": str(w), "alpha": str(alpha), "fold": str(fold)})
 
 
 _MIURA_BRANCH = 1
@@ -136,7 +136,7 @@ def eggbox(l=1, w=1, alpha=2 * sp.pi / 3, fold=None):
     alpha = sp.sympify(alpha)
     if fold is not None:
         design = from_sector_angles((alpha,) * 4, (w, l, w, l), fold, branch=1, label="eggbox")
-        return Design(design.t_r, label="eggbox",
+        return Design(design.t_r, label="eggbox", source=design.source,
                       parameters={"l": str(l), "w": str(w), "alpha": str(alpha), "fold": str(fold)})
     if not float(sp.pi) / 2 < float(alpha) < float(sp.pi):
         raise DesignError(

@@ -58,15 +58,21 @@ class ExactMechanism:
         design.require_exact("the exact mechanism")
         self.design = design
         self.tower = T = Tower()
-        self.t_r = [[to_tower(x, T, where=f"t{i + 1}r entry") for x in t] for i, t in enumerate(design.t_r)]
+        # Work from the unrotated vertex when the design was placed by to_bravais_frame:
+        # the frame rotation Q is absorbed into R0 (then f_k = e_k, since Q u0 || e1).
+        vectors = design.source if design.source is not None else design.t_r
+        self.t_r = [[to_tower(x, T, where=f"t{i + 1}r entry") for x in t] for i, t in enumerate(vectors)]
         t1, t2, t3, t4 = self.t_r
         self.norm_t1 = T.sqrt(dot(t1, t1), "n1", "constant", numeric_sign)
         self.norm_t4 = T.sqrt(dot(t4, t4), "n4", "constant", numeric_sign)
-        u0 = sub(t1, t3)
-        self.norm_u0 = T.sqrt(dot(u0, u0), "nu0", "constant", numeric_sign)
-        self.f1 = scale(self.norm_u0.inverse(), u0)
         self.f3 = [T.zero(), T.zero(), T.one()]
+        if design.source is not None:
+            self.f1 = [T.one(), T.zero(), T.zero()]
+        else:
+            u0 = sub(t1, t3)
+            self.f1 = scale(T.sqrt(dot(u0, u0), "norm_u0", "constant", numeric_sign).inverse(), u0)
         self.f2 = cross(self.f3, self.f1)
+        self.reference_lattice  # adjoin its constant levels before any theta level
         self._build_dynamic()
 
     # Appendix A ------------------------------------------------------------------
@@ -156,16 +162,27 @@ class ExactMechanism:
         return -(self.v_sq / self.u_sq) * self.u_dot_du / self.v_dot_dv
 
     @cached_property
+    def reference_lattice(self):
+        """(u0~, v0~): the reference lattice vectors in the e1-e2 plane, exact."""
+        T = self.tower
+        if self.design.source is None:
+            u0, v0 = self.design.u0, self.design.v0
+            return [to_tower(u0[0], T), to_tower(u0[1], T)], [to_tower(v0[0], T), to_tower(v0[1], T)]
+        t1, t2, t3, t4 = self.t_r
+        u0, v0 = sub(t1, t3), sub(t2, t4)
+        n0 = cross(u0, v0)  # reference lattice, before the frame rotation
+        norm_u0 = T.sqrt(dot(u0, u0), "norm_u0", "constant", numeric_sign)
+        area0 = T.sqrt(dot(n0, n0), "A0", "constant", numeric_sign)
+        return [norm_u0, T.zero()], [dot(u0, v0) / norm_u0, area0 / norm_u0]
+
+    @cached_property
     def A_eff(self):
         """eq:shapeTensor: the 3x2 matrix with A_eff u0~ = u, A_eff v0~ = v."""
-        u0 = [x for x in self.design.u0[:2]]
-        v0 = [x for x in self.design.v0[:2]]
-        T = self.tower
-        U0 = [[to_tower(u0[0], T), to_tower(v0[0], T)], [to_tower(u0[1], T), to_tower(v0[1], T)]]
-        det = U0[0][0] * U0[1][1] - U0[0][1] * U0[1][0]
-        inv = [[U0[1][1] / det, -U0[0][1] / det], [-U0[1][0] / det, U0[0][0] / det]]
+        (a, c), (b, d) = self.reference_lattice  # [[a, b], [c, d]] = [u0~ v0~]
+        det = a * d - b * c
+        inv = [[d / det, -b / det], [-c / det, a / det]]
         cols = [self.u, self.v]
-        return [[cols[0][r] * inv[0][c] + cols[1][r] * inv[1][c] for c in range(2)] for r in range(3)]
+        return [[cols[0][r] * inv[0][col] + cols[1][r] * inv[1][col] for col in range(2)] for r in range(3)]
 
     def sign_at_reference(self, elem: Elem) -> int:
         return numeric_sign(elem)

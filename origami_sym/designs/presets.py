@@ -135,7 +135,8 @@ def eggbox(l=1, w=1, alpha=2 * sp.pi / 3, fold=None):
     """
     alpha = sp.sympify(alpha)
     if fold is not None:
-        design = from_sector_angles((alpha,) * 4, (w, l, w, l), fold, branch=1, label="eggbox")
+        # branch=-1: the other mirror image has t2 = t4 (v0 = 0) at the symmetric fold
+        design = from_sector_angles((alpha,) * 4, (w, l, w, l), fold, branch=-1, label="eggbox")
         return Design(design.t_r, label="eggbox", source=design.source,
                       parameters={"l": str(l), "w": str(w), "alpha": str(alpha), "fold": str(fold)})
     if not float(sp.pi) / 2 < float(alpha) < float(sp.pi):

@@ -1,0 +1,199 @@
+"""Command line interface: ``origami-sym run | eval | interval``.
+
+Every error the package raises on purpose (bad design, bad expression, theta
+outside the interval) is printed as one line ``error: ...`` with exit status 2;
+tracebacks are reserved for bugs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from origami_sym.errors import OrigamiSymError
+
+
+def _design_help():
+    from origami_sym.designs.parse import DESIGN_SYNTAX_HELP
+
+    return DESIGN_SYNTAX_HELP
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="origami-sym",
+        description="Symbolic-numeric derivation engine for parallelogram origami "
+        "(Xu, Tobasco, Plucinsky plate theory).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="DESIGN syntax:\n" + _design_help(),
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="run a scene (default: the paper's Miura and Eggbox)")
+    run.add_argument("scene", nargs="?", default="default", help="scene name (default: %(default)s)")
+
+    ev = sub.add_parser(
+        "eval",
+        help="evaluate mechanism quantities at given theta",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="DESIGN syntax:\n" + _design_help() + "\n\nQuantities:\n" + _quantity_help(),
+    )
+    ev.add_argument("design", metavar="DESIGN")
+    ev.add_argument("--quantity", "-q", nargs="+", default=None, metavar="NAME",
+                    help="quantities to evaluate (default: t1..t4 u v du dv nu interval)")
+    ev.add_argument("--theta", "-t", nargs="+", default=["0"], metavar="VALUE",
+                    help="theta values, numbers or expressions like pi/12 (default: 0)")
+    ev.add_argument("--json", action="store_true", help="print one JSON object")
+    ev.add_argument("--outside", choices=("error", "nan"), default="error",
+                    help="theta outside (theta-, theta+): error (default) or NaN (null in JSON)")
+
+    iv = sub.add_parser("interval", help="the mechanism interval and why each end ends it")
+    iv.add_argument("design", metavar="DESIGN")
+    iv.add_argument("--json", action="store_true")
+    return parser
+
+
+def _quantity_help():
+    from origami_sym.kinematics.quantities import QUANTITIES
+
+    lines = ["  interval     (theta-, theta+) with closed forms and reasons [Lemma A.1, eq:MVPreserve]"]
+    lines += [f"  {q.name:<12} {q.description} [{q.label}]" for q in QUANTITIES.values()]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "run":
+            from origami_sym.scenes import run_scene
+
+            return run_scene(args.scene)
+        if args.command == "eval":
+            return _cmd_eval(args)
+        if args.command == "interval":
+            return _cmd_interval(args)
+    except OrigamiSymError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    parser.error(f"unknown command {args.command}")
+    return 2
+
+
+# eval ---------------------------------------------------------------------------
+def _theta_values(texts):
+    from origami_sym.designs.parse import parse_expression
+    from origami_sym.errors import ParseError
+
+    values = []
+    for text in texts:
+        expr = parse_expression(text)
+        if not expr.is_number or expr.is_real is False:
+            raise ParseError(f"theta value '{text}' is not a real number")
+        value = float(sp.N(expr, 30))
+        if not math.isfinite(value):
+            raise ParseError(f"theta value '{text}' is not finite")
+        values.append(value)
+    return np.array(values, dtype=float)
+
+
+def design_summary(design):
+    exact = design.exact_strings() if design.exact else None
+    if exact is not None and max(len(x) for row in exact for x in row) > 400:
+        exact = None  # deeply nested radicals after framing: report the source vertex
+    out = {
+        "label": design.label,
+        "parameters": design.parameters,
+        "t_r": design.floats,
+        "t_r_exact": exact,
+        "exact": design.exact,
+    }
+    if design.source is not None:
+        out["source_vertex_exact"] = [[str(x) for x in t] for t in design.source]
+        out["frame"] = "source vertex rotated by to_bravais_frame (u0 along +e1, u0 x v0 along +e3)"
+    return out
+
+
+def evaluate(design, names, theta, outside="error"):
+    """{name: array} for the registry quantities at ``theta`` (1-D array)."""
+    from origami_sym.kinematics.interval import mechanism_interval
+    from origami_sym.kinematics.numeric import NumericMechanism
+    from origami_sym.kinematics.quantities import QUANTITIES
+
+    interval = mechanism_interval(design)
+    mech = NumericMechanism(design, interval=(float(interval.theta_minus), float(interval.theta_plus)))
+    state = mech.state(theta, outside=outside)
+    return {name: np.asarray(QUANTITIES[name].get(state), dtype=float) for name in names}, interval
+
+
+def _check_names(names):
+    from origami_sym.errors import ParseError
+    from origami_sym.kinematics.quantities import QUANTITIES, unknown_quantity_message
+
+    for name in names:
+        if name != "interval" and name not in QUANTITIES:
+            raise ParseError(unknown_quantity_message(name))
+
+
+def _cmd_eval(args):
+    from origami_sym.designs.parse import parse_design
+    from origami_sym.kinematics.quantities import DEFAULT_EVAL
+
+    names = list(args.quantity) if args.quantity else [*DEFAULT_EVAL, "interval"]
+    _check_names(names)
+    design = parse_design(args.design)
+    theta = _theta_values(args.theta)
+    numeric_names = [n for n in names if n != "interval"]
+    values, interval = evaluate(design, numeric_names, theta, outside=args.outside)
+    if args.json:
+        out = {"design": design_summary(design), "theta": theta.tolist(), "interval": interval.as_dict()}
+        for name in numeric_names:
+            out[name] = _jsonable(values[name])
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f"design: {design.label} {design.parameters}")
+    print(_interval_text(interval))
+    for k, th in enumerate(theta):
+        print(f"\ntheta = {th:.15g}")
+        for name in numeric_names:
+            print(f"  {name:<10} = {np.array2string(values[name][k], precision=15, separator=', ')}")
+    return 0
+
+
+def _jsonable(array):
+    arr = np.asarray(array, dtype=float)
+    return [None if not math.isfinite(x) else x for x in arr.ravel().tolist()] if arr.ndim == 1 else \
+        [_jsonable(a) for a in arr]
+
+
+def _interval_text(interval):
+    lines = []
+    for name, end in (("theta-", interval.minus), ("theta+", interval.plus)):
+        exact = f" = {end.exact}" if end.exact is not None else ""
+        lines.append(f"{name} = {mpmath.nstr(end.theta, 30)}{exact}")
+        for reason in end.reasons:
+            lines.append(f"    ends because {reason}")
+    return "\n".join(lines)
+
+
+def _cmd_interval(args):
+    from origami_sym.designs.parse import parse_design
+    from origami_sym.kinematics.interval import mechanism_interval
+
+    design = parse_design(args.design)
+    interval = mechanism_interval(design)
+    if args.json:
+        print(json.dumps({"design": design_summary(design), "interval": interval.as_dict()}, indent=1))
+    else:
+        print(_interval_text(interval))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""Scenes: what ``origami-sym run`` computes and prints.
+
+A scene models only what it needs. The default scene is the paper's two
+examples (Sec. 5.3): the Miura and Eggbox of eq:ExamplesBravParam, their
+mechanism interval with the reason each end ends it, and the lattice lengths
+and Poisson ratio along the mechanism checked against the paper's closed forms.
+"""
+
+from __future__ import annotations
+
+import mpmath
+import numpy as np
+
+from origami_sym.designs import eggbox, miura
+
+
+def paper_miura_lengths(theta):
+    """eq:ExamplesBravParam, Miura (l = w = 1, alpha = 2 pi/3)."""
+    lam_u = np.sqrt(3) * np.cos((theta + np.pi / 6) / 2)
+    lam_v = 2 * np.sqrt(2) / np.sqrt(5 - 3 * np.cos(theta + np.pi / 6))
+    return lam_u, lam_v
+
+
+def paper_eggbox_lengths(theta_paper):
+    """eq:ExamplesBravParam, Eggbox, in the paper's parameter theta_p in (-pi/3, pi/3)."""
+    lam = lambda t: 2 * np.sin(0.5 * (t + np.arccos(1 - np.cos(t))))
+    return lam(theta_paper), lam(-theta_paper)
+
+
+def eggbox_paper_parameter(norm_u, norm_v):
+    """theta_p = (angle(t1, t3) - angle(t2, t4))/2 for unit creases: the map from our
+    theta (t4 dihedral change) to the paper's Eggbox parameter (docs/presets.md)."""
+    return np.arcsin(norm_u / 2) - np.arcsin(norm_v / 2)
+
+
+def _summary(design, paper_lengths, to_paper=None):
+    from origami_sym.cli import _interval_text, evaluate
+
+    from origami_sym.kinematics.interval import mechanism_interval
+
+    interval = mechanism_interval(design)
+    lo, hi = float(interval.theta_minus), float(interval.theta_plus)
+    theta = np.linspace(lo, hi, 9)[1:-1]
+    vals, _ = evaluate(design, ["norm_u", "norm_v", "nu", "u_dot_v"], theta)
+    print(f"== {design.label} {design.parameters}")
+    for i, t in enumerate(design.floats, start=1):
+        print(f"   t{i}r = [{', '.join(f'{x: .12f}' for x in t)}]")
+    print("   " + _interval_text(interval).replace("\n", "\n   "))
+    param = theta if to_paper is None else to_paper(vals["norm_u"], vals["norm_v"])
+    lam_u, lam_v = paper_lengths(param)
+    print("   theta        |u|             |v|             nu             paper |u|       paper |v|")
+    for k, t in enumerate(theta):
+        print(f"   {t: .6f}  {vals['norm_u'][k]:.12f}  {vals['norm_v'][k]:.12f}  {vals['nu'][k]: .10f}  "
+              f"{lam_u[k]:.12f}  {lam_v[k]:.12f}")
+    err = max(np.max(np.abs(vals["norm_u"] - lam_u)), np.max(np.abs(vals["norm_v"] - lam_v)))
+    sign = "negative (auxetic)" if np.all(vals["nu"] < 0) else "positive (non-auxetic)" if np.all(vals["nu"] > 0) \
+        else "mixed (!)"
+    print(f"   max |difference to eq:ExamplesBravParam| = {err:.2e};  nu is {sign} on the interval;  "
+          f"max |u.v| = {np.max(np.abs(vals['u_dot_v'])):.1e}")
+    return err
+
+
+def default_scene() -> int:
+    print("origami-sym default scene: the paper's Miura and Eggbox (Sec. 5.3, eq:ExamplesBravParam)\n")
+    errors = [
+        _summary(miura(), paper_miura_lengths),
+        _summary(eggbox(), paper_eggbox_lengths, to_paper=eggbox_paper_parameter),
+    ]
+    ok = max(errors) < 1e-10
+    print("\nresult:", "agrees with the paper" if ok else "DISAGREES with the paper")
+    return 0 if ok else 1
+
+
+SCENES = {"default": default_scene}
+
+
+def run_scene(name: str) -> int:
+    from origami_sym.errors import OrigamiSymError
+
+    if name not in SCENES:
+        raise OrigamiSymError(f"unknown scene '{name}'; available: {', '.join(SCENES)}")
+    with mpmath.workdps(30):
+        return SCENES[name]()

@@ -1,0 +1,274 @@
+"""Derived quantities as nodes of a dependency graph, derived on demand and cached.
+
+``DerivationGraph(design).get("K_u0")`` derives K_u0 and exactly the nodes it
+depends on; ``graph.derived`` records what was computed, so asking for ``nu``
+provably never touches the stiffness nodes. Values are exact elements of the
+quadratic tower (matrices as nested lists).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from origami_sym.algebra.numbers import to_tower
+from origami_sym.kinematics.exact import ExactMechanism, cross, dot, sub
+from origami_sym.tensors import bending
+
+
+@dataclass(frozen=True)
+class Node:
+    name: str
+    label: str
+    description: str
+    deps: tuple
+    compute: Callable  # (graph) -> value
+    shape: tuple = ()
+
+
+NODES: dict = {}
+
+
+def node(name, label, description, deps=(), shape=()):
+    def register(fn):
+        NODES[name] = Node(name, label, description, tuple(deps), fn, shape)
+        return fn
+
+    return register
+
+
+class DerivationGraph:
+    def __init__(self, design, hessians=None):
+        self.design = design
+        self.hessian_spec = hessians
+        self._values = {}
+        self.derived = []  # names in the order they were derived
+
+    def get(self, name):
+        if name not in self._values:
+            if name not in NODES:
+                raise KeyError(f"unknown quantity '{name}'; known: {', '.join(NODES)}")
+            spec = NODES[name]
+            for dep in spec.deps:
+                self.get(dep)
+            self._values[name] = spec.compute(self)
+            self.derived.append(name)
+        return self._values[name]
+
+    def __getitem__(self, name):
+        return self.get(name)
+
+
+def _mat_d(m):
+    return [[x.d_dtheta() for x in row] for row in m]
+
+
+# kinematics ----------------------------------------------------------------------
+@node("mechanism", "eq:MechConstruct1", "exact mechanism t_i(theta) (Appendix A)")
+def _mechanism(g):
+    return ExactMechanism(g.design)
+
+
+@node("A", "eq:GenPDESurf", "A(theta) = e3.(u x v)", deps=("mechanism",))
+def _area(g):
+    m = g["mechanism"]
+    u, v = m.u, m.v
+    return u[0] * v[1] - u[1] * v[0]
+
+
+@node("nu", "eq:PoissonsRatioDesign", "Poisson ratio", deps=("mechanism",))
+def _nu(g):
+    return g["mechanism"].poisson_ratio
+
+
+# local bending kinematics -------------------------------------------------------
+@node("B", "eq:theKappas1", "B(theta): (omega_u0, dtheta_u0, omega_v0, dtheta_v0) -> kappa_1..4",
+      deps=("mechanism",), shape=(4, 8))
+def _B(g):
+    m = g["mechanism"]
+    t, dt, T = m.t, m.dt, m.tower
+    z = T.zero()
+    V = lambda i, j, k: dot(t[i - 1], cross(t[j - 1], t[k - 1]))
+    r1 = [x / V(1, 2, 3) for x in cross(t[1], t[2])] + [dot(t[2], dt[1]) / V(1, 2, 3)] + [z] * 4
+    r2 = [z] * 4 + [x / V(2, 3, 4) for x in cross(t[2], t[3])] + [dot(dt[2], t[3]) / V(2, 3, 4)]
+    r3 = [x / V(3, 1, 4) for x in cross(t[3], t[0])] + [dot(t[0], dt[3]) / V(3, 1, 4)] + [z] * 4
+    r4 = [z] * 4 + [x / V(4, 2, 1) for x in cross(t[0], t[1])] + [dot(dt[0], t[1]) / V(4, 2, 1)]
+    return [r1, r2, r3, r4]
+
+
+# surface theory coefficients (eq:omegaParamsSolveAlg, eq:GenPDESurf) -------------
+@node("lattice_dots", "Sec. 5.1", "u.u', u.v', v.v', v.u'", deps=("mechanism",))
+def _dots(g):
+    m = g["mechanism"]
+    return {"uu": dot(m.u, m.du), "uv": dot(m.u, m.dv), "vv": dot(m.v, m.dv), "vu": dot(m.v, m.du)}
+
+
+@node("Gamma", "eq:GenPDESurf", "Gamma(theta) (2x2)", deps=("lattice_dots", "A"), shape=(2, 2))
+def _Gamma(g):
+    d, A = g["lattice_dots"], g["A"]
+    return [[d["uv"] / A, -d["uu"] / A], [d["vv"] / A, -d["vu"] / A]]
+
+
+@node("Gamma_u0", "eq:omegaParamsSolveAlg", "Gamma_u0(theta) (2)", deps=("Gamma",), shape=(2,))
+def _Gamma_u0(g):
+    return list(g["Gamma"][0])
+
+
+@node("Gamma_v0", "eq:omegaParamsSolveAlg", "Gamma_v0(theta) (2)", deps=("Gamma",), shape=(2,))
+def _Gamma_v0(g):
+    return list(g["Gamma"][1])
+
+
+@node("Lambda", "eq:GenPDESurf", "Lambda(theta) (2x2)", deps=("lattice_dots", "A"), shape=(2, 2))
+def _Lambda(g):
+    d, A = g["lattice_dots"], g["A"]
+    z = A.tower.zero()
+    return [[-A * d["uu"] * d["vv"], z], [z, -A]]
+
+
+@node("M_u0", "eq:GenPDESurf", "M_u0(theta) (2x2)", deps=("mechanism", "lattice_dots"), shape=(2, 2))
+def _M_u0(g):
+    m, d = g["mechanism"], g["lattice_dots"]
+    u, v = m.u, m.v
+    return [[d["vv"] * u[0], -v[0]], [d["vv"] * u[1], -v[1]]]
+
+
+@node("M_v0", "eq:GenPDESurf", "M_v0(theta) (2x2)", deps=("mechanism", "lattice_dots"), shape=(2, 2))
+def _M_v0(g):
+    m, d = g["mechanism"], g["lattice_dots"]
+    u, v = m.u, m.v
+    return [[d["uu"] * v[0], u[0]], [d["uu"] * v[1], u[1]]]
+
+
+@node("dM_u0", "eq:GenPDESurf", "M_u0'(theta)", deps=("M_u0",), shape=(2, 2))
+def _dM_u0(g):
+    return _mat_d(g["M_u0"])
+
+
+@node("dM_v0", "eq:GenPDESurf", "M_v0'(theta)", deps=("M_v0",), shape=(2, 2))
+def _dM_v0(g):
+    return _mat_d(g["M_v0"])
+
+
+@node("M", "eq:GenPDESurf", "M(theta, g) = g1 M[0] + g2 M[1] as printed (linear in g)",
+      deps=("mechanism", "Gamma", "lattice_dots", "dM_u0", "dM_v0"), shape=(2, 2, 2))
+def _M(g):
+    m, G, d = g["mechanism"], g["Gamma"], g["lattice_dots"]
+    dMu, dMv = g["dM_u0"], g["dM_v0"]
+    u, v = m.u, m.v
+    T = m.tower
+    out = []
+    for k in range(2):  # coefficient of g_k: (Gamma g)_i -> Gamma[i][k], g.e_j -> delta_jk
+        G1, G2 = G[0][k], G[1][k]
+        gu, gv = (T.one(), T.zero()) if k == 0 else (T.zero(), T.one())
+        M11 = -G1 * d["vv"] * u[1] + G2 * d["uu"] * v[1] + gu * dMu[0][0] - gv * dMv[0][0]
+        M21 = G1 * d["vv"] * u[0] - G2 * d["uu"] * v[0] + gu * dMu[1][0] - gv * dMv[1][0]
+        M12 = G1 * v[1] + G2 * u[1] + gu * dMu[0][1] - gv * dMv[0][1]
+        M22 = -G1 * v[0] - G2 * u[0] + gu * dMu[1][1] - gv * dMv[1][1]
+        out.append([[M11, M12], [M21, M22]])
+    return out
+
+
+# stiffness (eq:stiffnessTensor) ---------------------------------------------------
+@node("b_pm", "eq:bijpm", "b_ij^-, b_ij^+ for ij = 12, 23, 34, 41 (exact numbers)", shape=(4, 2))
+def _b_pm(g):
+    vecs = g.design.intrinsic_vectors
+    return [list(bending.b_pm(vecs, i, j)) for i, j in bending.PANELS]
+
+
+@node("b", "eq:bendingModuli", "bending moduli b_1..b_4 (corrected, see errata)", shape=(4,))
+def _b(g):
+    return bending.bending_moduli(g.design.intrinsic_vectors, g.hessian_spec)
+
+
+@dataclass
+class Stiffness:
+    """K = sum_k b_k P_k with P_k = a_k a_k^T / V_k^2 exact in the tower and the moduli
+    b_k exact SymPy numbers (kept apart so that the radicals of the moduli never
+    enter the tower; identities are checked term by term)."""
+
+    terms: dict  # k -> 4x4 nested list of tower elements
+    moduli: dict  # k -> SymPy number
+
+    def combined(self, tower):
+        """Sum b_k P_k as tower elements (adjoins the moduli's radicals: slow for deep towers)."""
+        out = [[tower.zero()] * 4 for _ in range(4)]
+        for k, P in self.terms.items():
+            bk = to_tower(self.moduli[k], tower, where="bending modulus")
+            out = [[out[i][j] + bk * P[i][j] for j in range(4)] for i in range(4)]
+        return out
+
+
+def stiffness_vectors(m):
+    """k -> (a_k, V_k) of eq:stiffnessTensor: K_u0 uses k = 1, 3 and K_v0 uses k = 2, 4."""
+    t, dt = m.t, m.dt
+    return {
+        1: (cross(t[1], t[2]) + [dot(t[2], dt[1])], dot(t[0], cross(t[1], t[2]))),
+        3: (cross(t[0], t[3]) + [-dot(t[0], dt[3])], dot(t[2], cross(t[3], t[0]))),
+        2: (cross(t[2], t[3]) + [dot(dt[2], t[3])], dot(t[1], cross(t[2], t[3]))),
+        4: (cross(t[1], t[0]) + [-dot(dt[0], t[1])], dot(t[3], cross(t[0], t[1]))),
+    }
+
+
+def _stiffness(g, pairs):
+    vecs = stiffness_vectors(g["mechanism"])
+    terms = {}
+    for k in pairs:
+        a, V = vecs[k]
+        inv = (V * V).inverse()
+        terms[k] = [[inv * a[i] * a[j] for j in range(4)] for i in range(4)]
+    return Stiffness(terms, {k: g["b"][k - 1] for k in pairs})
+
+
+@node("K_u0", "eq:stiffnessTensor", "K_u0(theta) = b1 P1 + b3 P3 (4x4)", deps=("mechanism", "b"), shape=(4, 4))
+def _K_u0(g):
+    return _stiffness(g, (1, 3))
+
+
+@node("K_v0", "eq:stiffnessTensor", "K_v0(theta) = b2 P2 + b4 P4 (4x4)", deps=("mechanism", "b"), shape=(4, 4))
+def _K_v0(g):
+    return _stiffness(g, (2, 4))
+
+
+@node("omega_map", "eq:finalOmegaParam",
+      "L(theta): (II (2x2), grad theta) -> (omega_u0, d_u0 theta, omega_v0, d_v0 theta), 8x6",
+      deps=("mechanism", "Gamma", "A"), shape=(8, 6))
+def _omega_map(g):
+    m, G, A = g["mechanism"], g["Gamma"], g["A"]
+    T = m.tower
+    (a, c), (b, d) = m.reference_lattice  # u0~ = (a, c), v0~ = (b, d)
+    u, v = m.u, m.v
+    z = T.zero()
+    # columns: II11, II12, II21, II22, dtheta/dx1, dtheta/dx2 ;  q . II p = sum q_i II_ij p_j
+    bil = lambda q, p: [q[0] * p[0], q[0] * p[1], q[1] * p[0], q[1] * p[1], z, z]
+    grad = lambda p: [z, z, z, z, p[0], p[1]]
+    U0, V0 = (a, c), (b, d)
+    vIIu, uIIu, vIIv, uIIv = bil(V0, U0), bil(U0, U0), bil(V0, V0), bil(U0, V0)
+    du0, dv0 = grad(U0), grad(V0)  # d_u0 theta = grad theta . u0~
+    rows = []
+    for comp in range(3):
+        rows.append([(vIIu[k] * u[comp] - uIIu[k] * v[comp]) / A + (comp == 2) *
+                     (G[0][0] * du0[k] + G[0][1] * dv0[k]) for k in range(6)])
+    rows.append(du0)
+    for comp in range(3):
+        rows.append([(vIIv[k] * u[comp] - uIIv[k] * v[comp]) / A + (comp == 2) *
+                     (G[1][0] * du0[k] + G[1][1] * dv0[k]) for k in range(6)])
+    rows.append(dv0)
+    return rows
+
+
+@node("KK", "eq:finalEnergyForm",
+      "KK(theta) = sum_k b_k L^T P_k L, a 6x6 form on (II11, II12, II21, II22, dtheta_1, dtheta_2)",
+      deps=("omega_map", "K_u0", "K_v0"), shape=(6, 6))
+def _KK(g):
+    L = g["omega_map"]
+    T = L[0][0].tower
+    terms, moduli = {}, {}
+    for K, offset in ((g["K_u0"], 0), (g["K_v0"], 4)):
+        for k, P in K.terms.items():
+            rows = L[offset:offset + 4]
+            PL = [[sum((P[i][q] * rows[q][j] for q in range(4)), T.zero()) for j in range(6)] for i in range(4)]
+            terms[k] = [[sum((rows[q][i] * PL[q][j] for q in range(4)), T.zero()) for j in range(6)]
+                        for i in range(6)]
+            moduli[k] = K.moduli[k]
+    return Stiffness(terms, moduli)

@@ -202,4 +202,6 @@ def _nicest_angle(s_root: sp.Expr) -> sp.Expr:
     cos_theta = sp.radsimp((1 - s_root**2) / (1 + s_root**2))
     sign = 1 if sp.N(s_root) > 0 else -1
     candidates.append(sign * sp.acos(cos_theta))
-    return min(candidates, key=lambda e: (sp.count_ops(e), len(str(e))))
+    if cos_theta.is_Rational and cos_theta < 0:
+        candidates.append(sign * (sp.pi - sp.acos(-cos_theta)))  # pi - acos(1/3) reads better than acos(-1/3)
+    return min(candidates, key=lambda e: (sp.count_ops(e) - 2 * ("acos(-" not in str(e)), len(str(e))))

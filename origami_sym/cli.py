@@ -53,18 +53,39 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--outside", choices=("error", "nan"), default="error",
                     help="theta outside (theta-, theta+): error (default) or NaN (null in JSON)")
 
+    ev.add_argument("--bending-hessian", default=None, metavar="H11,H12,H22",
+                    help="one symmetric DD Phi_bend(0) for all four panels (default 1,0,1)")
+
     iv = sub.add_parser("interval", help="the mechanism interval and why each end ends it")
     iv.add_argument("design", metavar="DESIGN")
     iv.add_argument("--json", action="store_true")
+
+    vf = sub.add_parser("verify", help="prove the paper's identities for a design (exit 1 if any fails)")
+    vf.add_argument("design", metavar="DESIGN")
+    vf.add_argument("--tier", choices=("exact", "sampled", "all"), default="exact")
+    vf.add_argument("--json", action="store_true")
+    vf.add_argument("--printed", action="store_true",
+                    help="also evaluate the paper's printed forms of the errata (expected: false)")
+
+    sh = sub.add_parser("show", help="print the derived closed form of a quantity")
+    sh.add_argument("design", metavar="DESIGN")
+    sh.add_argument("quantity", metavar="QUANTITY")
+    sh.add_argument("--latex", action="store_true", help="LaTeX instead of plain text")
     return parser
 
 
 def _quantity_help():
     from origami_sym.kinematics.quantities import QUANTITIES
+    from origami_sym.tensors.graph import NODES
 
     lines = ["  interval     (theta-, theta+) with closed forms and reasons [Lemma A.1, eq:MVPreserve]"]
     lines += [f"  {q.name:<12} {q.description} [{q.label}]" for q in QUANTITIES.values()]
+    lines += [f"  {n.name:<12} {n.description} [{n.label}]" for n in NODES.values()
+              if n.name not in QUANTITIES and n.name not in INTERNAL_NODES]
     return "\n".join(lines)
+
+
+INTERNAL_NODES = ("mechanism", "lattice_dots", "omega_map")
 
 
 def main(argv=None) -> int:
@@ -79,6 +100,10 @@ def main(argv=None) -> int:
             return _cmd_eval(args)
         if args.command == "interval":
             return _cmd_interval(args)
+        if args.command == "verify":
+            return _cmd_verify(args)
+        if args.command == "show":
+            return _cmd_show(args)
     except OrigamiSymError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -135,10 +160,27 @@ def evaluate(design, names, theta, outside="error"):
 def _check_names(names):
     from origami_sym.errors import ParseError
     from origami_sym.kinematics.quantities import QUANTITIES, unknown_quantity_message
+    from origami_sym.tensors.graph import NODES
 
     for name in names:
-        if name != "interval" and name not in QUANTITIES:
+        if name != "interval" and name not in QUANTITIES and (name not in NODES or name in INTERNAL_NODES):
             raise ParseError(unknown_quantity_message(name))
+
+
+def _hessian(text):
+    from origami_sym.designs.parse import parse_expression
+    from origami_sym.errors import ParseError
+
+    if text is None:
+        return None
+    parts = text.split(",")
+    if len(parts) != 3:
+        raise ParseError(f"--bending-hessian takes H11,H12,H22 (three comma-separated numbers), got '{text}'")
+    values = [parse_expression(p) for p in parts]
+    H = sp.Matrix([[values[0], values[1]], [values[1], values[2]]])
+    if any(not v.is_real for v in values) or not (H[0, 0] >= 0 and H.det() >= 0):
+        raise ParseError(f"--bending-hessian {text} is not a symmetric positive semidefinite 2x2 matrix")
+    return tuple(values)
 
 
 def _cmd_eval(args):
@@ -149,10 +191,21 @@ def _cmd_eval(args):
     _check_names(names)
     design = parse_design(args.design)
     theta = _theta_values(args.theta)
+    hessian = _hessian(args.bending_hessian)
+    from origami_sym.kinematics.quantities import QUANTITIES
+
     numeric_names = [n for n in names if n != "interval"]
-    values, interval = evaluate(design, numeric_names, theta, outside=args.outside)
+    kin_names = [n for n in numeric_names if n in QUANTITIES]
+    values, interval = evaluate(design, kin_names, theta, outside=args.outside)
+    tensor_names = [n for n in numeric_names if n not in QUANTITIES]
+    if tensor_names:
+        values.update(_tensor_values(design, tensor_names, theta, hessian, interval, args.outside))
     if args.json:
         out = {"design": design_summary(design), "theta": theta.tolist(), "interval": interval.as_dict()}
+        if tensor_names:
+            from origami_sym.tensors.bending import hessians
+
+            out["bending_hessians"] = [[[float(x) for x in row] for row in H.tolist()] for H in hessians(hessian)]
         for name in numeric_names:
             out[name] = _jsonable(values[name])
         print(json.dumps(out, indent=1))
@@ -164,6 +217,23 @@ def _cmd_eval(args):
         for name in numeric_names:
             print(f"  {name:<10} = {np.array2string(values[name][k], precision=15, separator=', ')}")
     return 0
+
+
+def _tensor_values(design, names, theta, hessian, interval, outside):
+    from origami_sym.kinematics.interval import _rationalized
+    from origami_sym.tensors import DerivationGraph
+    from origami_sym.tensors.evaluate import node_value
+
+    inside = np.array([interval.contains(t) for t in theta])
+    if outside != "nan" and not inside.all():
+        interval.check(theta[~inside][0])
+    graph = DerivationGraph(_rationalized(design), hessians=hessian)
+    out = {}
+    for name in names:
+        val = np.array(node_value(graph, name, theta), dtype=float)
+        val[~inside] = np.nan
+        out[name] = val
+    return out
 
 
 def _jsonable(array):
@@ -192,6 +262,51 @@ def _cmd_interval(args):
         print(json.dumps({"design": design_summary(design), "interval": interval.as_dict()}, indent=1))
     else:
         print(_interval_text(interval))
+    return 0
+
+
+def _cmd_verify(args):
+    from origami_sym.designs.parse import parse_design
+    from origami_sym.identities import verify
+
+    design = parse_design(args.design)
+    results = verify(design, tier=args.tier)
+    printed = verify(design, tier=args.tier, use_printed=True) if args.printed else []
+    if args.json:
+        print(json.dumps({"design": design_summary(design), "results": [r.as_dict() for r in results],
+                          "printed_forms": [r.as_dict() for r in printed]}, indent=1))
+    else:
+        print(f"design: {design.label} {design.parameters}")
+        print(f"{'identity':<28} {'label':<34} {'tier':<8} {'status':<7} {'time':>8}")
+        for r in results:
+            print(f"{r.key:<28} {r.label[:34]:<34} {r.tier:<8} {r.status:<7} {r.seconds:8.3f}s")
+            if r.status != "proved":
+                print(f"    {r.detail}")
+        for r in printed:
+            print(f"printed form of {r.erratum} ({r.key}, {r.tier}): {r.status}"
+                  + ("  (the paper's formula as printed is wrong)" if r.status == "false" else ""))
+        total = sum(r.seconds for r in results)
+        n_ok = sum(r.status == "proved" for r in results)
+        print(f"{n_ok}/{len(results)} proved in {total:.2f} s")
+    return 0 if all(r.status == "proved" for r in results) else 1
+
+
+def _cmd_show(args):
+    from origami_sym.designs.parse import parse_design
+    from origami_sym.kinematics.interval import _rationalized
+    from origami_sym.kinematics.quantities import QUANTITIES
+    from origami_sym.tensors import DerivationGraph
+    from origami_sym.tensors.display import closed_form
+
+    _check_names([args.quantity])
+    design = parse_design(args.design)
+    graph = DerivationGraph(_rationalized(design))
+    expr, radicals = closed_form(graph, args.quantity)
+    fmt = sp.latex if args.latex else sp.sstr
+    print(f"{args.quantity} = {fmt(expr)}")
+    for symbol, definition in radicals:
+        print(f"  where {fmt(symbol)} = {fmt(definition)}")
+    print("  with s = tan(theta/2)")
     return 0
 
 

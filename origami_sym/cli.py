@@ -152,7 +152,7 @@ def evaluate(design, names, theta, outside="error"):
     from origami_sym.kinematics.quantities import QUANTITIES
 
     interval = mechanism_interval(design)
-    mech = NumericMechanism(design, interval=(float(interval.theta_minus), float(interval.theta_plus)))
+    mech = NumericMechanism(design, interval=interval)
     state = mech.state(theta, outside=outside)
     return {name: np.asarray(QUANTITIES[name].get(state), dtype=float) for name in names}, interval
 
@@ -222,7 +222,7 @@ def _cmd_eval(args):
 def _tensor_values(design, names, theta, hessian, interval, outside):
     from origami_sym.kinematics.interval import _rationalized
     from origami_sym.tensors import DerivationGraph
-    from origami_sym.tensors.evaluate import node_value
+    from origami_sym.tensors.evaluate import node_array
 
     inside = np.array([interval.contains(t) for t in theta])
     if outside != "nan" and not inside.all():
@@ -230,7 +230,7 @@ def _tensor_values(design, names, theta, hessian, interval, outside):
     graph = DerivationGraph(_rationalized(design), hessians=hessian)
     out = {}
     for name in names:
-        val = np.array(node_value(graph, name, theta), dtype=float)
+        val = np.array(node_array(graph, name, theta), dtype=float)
         val[~inside] = np.nan
         out[name] = val
     return out

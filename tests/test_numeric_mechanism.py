@@ -24,7 +24,7 @@ from origami_sym.kinematics import numeric  # noqa: E402
 from origami_sym.kinematics.numeric import MechanismState, NumericMechanism  # noqa: E402
 
 EPS = ea.EPS
-DESIGNS = list(ea.DESIGNS)  # miura, eggbox, generic (Euclidean), non-Euclidean
+DESIGNS = list(ea.DESIGNS)  # miura, eggbox, generic (Euclidean), non-Euclidean, branch-loss
 KEYS = ["t", "dt", "u", "v", "du", "dv", "V", "nu", "A_eff", "A", "norm_u", "norm_v", "u_sq", "v_sq",
         "gamma_prime"]
 
@@ -56,6 +56,13 @@ def test_designs_are_what_the_cross_check_needs():
               for a, b in zip(gen.t_r, gen.t_r[1:] + gen.t_r[:1])]
     assert len({round(x, 6) for x in sector}) > 2
     assert len({round(float(sp.N(t.norm())), 6) for t in gen.t_r}) > 2
+    # the design suggested first, (pi/2, 2pi/5, pi/2, 3pi/5), has u0.v0 = 0 exactly (not generic)
+    from origami_sym.algebra.numbers import to_tower
+    from origami_sym.algebra.tower import Tower
+    from origami_sym.designs import from_sector_angles
+
+    first = from_sector_angles((sp.pi / 2, 2 * sp.pi / 5, sp.pi / 2, 3 * sp.pi / 5), (1, 1, 1, 1), sp.pi / 5)
+    assert to_tower(first.u0.dot(first.v0), Tower()).is_zero()
     # the non-Euclidean design really needs the radical w (Delta is not a square)
     assert "w" in [lv["name"] for lv in ea.exact_mechanism("non-Euclidean").tower.describe()]
 
@@ -69,7 +76,7 @@ def test_intervals_of_the_presets_match_the_exact_mechanism():
 
 def test_float64_matches_exact_tower_at_random_theta(name):
     M = ea.exact_mechanism(name)
-    thetas = _random_thetas(name, 50, seed=hash(name) % 2**32)
+    thetas = _random_thetas(name, 50, seed=sum(map(ord, name)))
     st = NumericMechanism(ea.design(name), interval=ea.interval(name)).state(thetas)
     for i, th in enumerate(thetas):
         ref = ea.exact_values(M, th, KEYS + ["gamma"])

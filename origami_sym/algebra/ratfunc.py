@@ -137,6 +137,17 @@ class RatFunc:
     def __repr__(self):
         return f"RatFunc(({self.num})/({self.den}))"
 
+    def __reduce__(self):
+        # FLINT polynomials do not pickle; store exact coefficients as (p, q) integer pairs
+        num, den = self.coefficients()
+        pack = lambda cs: tuple((int(c.p), int(c.q)) for c in cs)
+        return (_from_packed, (pack(num), pack(den)))
+
+
+def _from_packed(num, den):
+    poly = lambda cs: flint.fmpq_poly([flint.fmpq(p, q) for p, q in cs])
+    return RatFunc(poly(num), poly(den), _normalized=True)
+
 
 def _horner(coeffs, s, convert):
     if not coeffs:

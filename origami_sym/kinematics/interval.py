@@ -34,7 +34,8 @@ REASONS = {
     (2, 3, 4): "V_234 = t2.(t3 x t4) -> 0: creases t2, t3, t4 become coplanar",
     (3, 4, 1): "V_341 = t3.(t4 x t1) -> 0: creases t3, t4, t1 become coplanar",
     (4, 1, 2): "V_412 = t4.(t1 x t2) -> 0: creases t4, t1, t2 become coplanar",
-    "Delta": "the gamma equation b cos(gamma) + c sin(gamma) = d loses its real root (Delta = b^2 + c^2 - d^2 -> 0)",
+    "Delta": "the gamma equation b cos(gamma) + c sin(gamma) = d loses its real root (Delta = b^2 + c^2 - d^2 -> 0;"
+             " the two roots merge, so V_123 = |t1r| d f_comp/d gamma -> 0 as well)",
 }
 
 
@@ -137,8 +138,15 @@ def _real_roots(poly: flint.fmpq_poly):
         flint.ctx.dps = old
 
 
+def _sqrt_any(x):
+    # past the end of the branch Delta < 0: the radical (and what depends on it) is complex
+    if isinstance(x, mpmath.mpc) or x < 0:
+        return mpmath.sqrt(mpmath.mpc(x))
+    return mpmath.sqrt(x)
+
+
 def _value(mech, elem, s):
-    radicals = mech.tower.radical_values(s, _mpq, lambda x: mpmath.sqrt(mpmath.mpc(x)) if x < 0 else mpmath.sqrt(x))
+    radicals = mech.tower.radical_values(s, _mpq, _sqrt_any)
     return elem.evaluate(s, radicals, _mpq)
 
 

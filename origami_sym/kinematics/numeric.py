@@ -299,9 +299,9 @@ class NumericMechanism:
 
     # -- evaluation ---------------------------------------------------------------------------
     def state(self, theta, outside="raise") -> MechanismState:
-        """The mechanism at ``theta`` (any shape). ``outside``: "raise" or "nan"."""
-        if outside not in ("raise", "nan"):
-            raise ValueError(f"outside must be 'raise' or 'nan', got {outside!r}")
+        """The mechanism at ``theta`` (any shape). ``outside``: "raise" (or "error") or "nan"."""
+        if outside not in ("raise", "error", "nan"):
+            raise ValueError(f"outside must be 'raise' (alias 'error') or 'nan', got {outside!r}")
         ns = self.ns
         try:
             th = ns.asarray(theta)
@@ -321,7 +321,7 @@ class NumericMechanism:
             if self.interval is None:  # eq:MVAssign: every V_ijk keeps its reference sign
                 for k, sgn in enumerate(self.reference_signs):
                     mask |= np.asarray(sgn * out["V"][:, k] <= 0, dtype=bool)
-            if np.any(mask) and outside == "raise":
+            if np.any(mask) and outside != "nan":
                 iv = self.interval
                 where = ("the mechanism interval (branch lost: Delta < 0, or a V_ijk changed sign)" if iv is None
                          else f"(theta-, theta+) = ({mpmath.nstr(iv[0], 17)}, {mpmath.nstr(iv[1], 17)})")

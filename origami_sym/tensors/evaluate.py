@@ -1,9 +1,13 @@
 """Numeric values of graph nodes: the exact tower elements evaluated at theta.
 
-Used by ``origami-sym eval`` for the tensor quantities (B, Gamma, K_u0, ...). The
-same exact expression is evaluated in float64 (NumPy, vectorized over theta) or in
-mpmath at a chosen precision. Fast generated code is the job of the codegen layer;
-this is the reference path.
+Used by ``origami-sym eval`` for the tensor quantities (B, Gamma, K_u0, ...).
+Canonical tower forms a + b r have *spurious poles*: inverting an element puts its
+norm a^2 - b^2 D in the denominators, and the norm also vanishes where a conjugate
+(another branch) vanishes - possibly inside the interval, where a and b r are then
+huge and cancel. So :func:`node_array` evaluates in mpmath at 40 digits (ample
+headroom for that cancellation) and rounds once to float64; ``dps=None`` in
+:func:`node_value` is the plain vectorized float64 path, not for use near such
+points. Fast, stable generated code is the job of the codegen layer.
 """
 
 from __future__ import annotations
@@ -18,6 +22,12 @@ from origami_sym.tensors.graph import Stiffness
 
 def _float(q):
     return float(q.p) / float(q.q)
+
+
+def node_array(graph, name, theta, dps=40):
+    """float64 array theta.shape + node shape, computed at ``dps`` digits and rounded once."""
+    theta = np.atleast_1d(np.asarray(theta, dtype=float))
+    return np.array(node_value(graph, name, theta, dps=dps), dtype=float)
 
 
 def node_value(graph, name, theta, dps=None):
@@ -41,12 +51,30 @@ def node_value_of(value, graph, theta, dps=None):
             radicals = tower.radical_values(s, _float, np.sqrt)
         return _map(value, lambda e: _elem_float(e, s, radicals), theta.shape)
     with mpmath.workdps(dps):
-        out = []
-        for th in theta.ravel():
-            s = mpmath.tan(mpmath.mpf(th) / 2)
-            radicals = tower.radical_values(s, _mpq, mpmath.sqrt)
-            out.append(_map_mp(value, lambda e: _elem_mp(e, s, radicals)))
-        return out
+        return [_value_at(value, tower, mpmath.mpf(th), dps) for th in theta.ravel()]
+
+
+def _value_at(value, tower, theta, dps):
+    def at(th):
+        s = mpmath.tan(th / 2)
+        radicals = tower.radical_values(s, _mpq, mpmath.sqrt)
+        return _map_mp(value, lambda e: _elem_mp(e, s, radicals))
+
+    try:
+        return at(theta)
+    except ZeroDivisionError:
+        # theta sits exactly on a spurious pole of the canonical form (module docstring):
+        # the quantity is smooth there, so the mean of theta +- eps is exact to O(eps^2)
+        with mpmath.workdps(2 * dps):
+            eps = mpmath.mpf(10) ** (-dps)
+            lo, hi = at(theta - eps), at(theta + eps)
+        return _map_pair(lo, hi)
+
+
+def _map_pair(a, b):
+    if isinstance(a, list):
+        return [_map_pair(x, y) for x, y in zip(a, b)]
+    return (a + b) / 2
 
 
 def _mpq(q):

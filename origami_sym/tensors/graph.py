@@ -38,11 +38,23 @@ def node(name, label, description, deps=(), shape=()):
 
 
 class DerivationGraph:
-    def __init__(self, design, hessians=None):
+    """Lazily derived nodes for one design; ``cache=True`` uses the on-disk cache."""
+
+    def __init__(self, design, hessians=None, cache=False):
         self.design = design
         self.hessian_spec = hessians
         self._values = {}
-        self.derived = []  # names in the order they were derived
+        self.derived = []  # names in the order they were derived in this process
+        self.loaded = []  # names read from the disk cache
+        self._cache_key = None
+        if cache:
+            from origami_sym.tensors import cache as disk
+
+            self._cache_key = disk.design_key(design, hessians)
+            stored = disk.load(self._cache_key)
+            if stored:
+                self._values = stored
+                self.loaded = list(stored)
 
     def get(self, name):
         if name not in self._values:
@@ -53,6 +65,10 @@ class DerivationGraph:
                 self.get(dep)
             self._values[name] = spec.compute(self)
             self.derived.append(name)
+            if self._cache_key is not None:
+                from origami_sym.tensors import cache as disk
+
+                disk.store(self._cache_key, self._values)
         return self._values[name]
 
     def __getitem__(self, name):

@@ -118,7 +118,10 @@ def _theta_values(texts):
 
     values = []
     for text in texts:
-        expr = parse_expression(text)
+        try:
+            expr = parse_expression(text)
+        except ParseError as exc:
+            raise ParseError(f"theta value '{text}': {exc}") from None
         if not expr.is_number or expr.is_real is False:
             raise ParseError(f"theta value '{text}' is not a real number")
         value = float(sp.N(expr, 30))

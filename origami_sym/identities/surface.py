@@ -608,7 +608,7 @@ def printed_orthogonal_odes(m):
 
 @identity("ode-orthogonal", "eq:orthogonalForSolving, eq:theODEForExamples, eq:tauKappaAnalytical, eq:finalODE",
           "u = lambda_u e1, v = lambda_v e2, s~ = v0~^r: the general 1D form (graph Gamma, Lambda, M) equals the "
-          "printed reduced ODEs (first: general = -printed; (kappa', tau') equations: general = -M_v0 printed); "
+          "printed reduced ODEs (first: general = -printed; (kappa', tau') equations: general = M_v0 printed); "
           "kappa = c_k/(lambda_u lambda_v^2 lambda_u'), tau = c_t/lambda_u^2 solve the kappa', tau' equations; "
           "substituting them gives eq:finalODE", "design", _TOWER + "; 1D jet as formal variables; only for "
                                                                     "u = lambda_u e1, v = lambda_v e2 designs")
@@ -622,8 +622,8 @@ def _ode_orth(g):
     Mv = g["M_v0"]
     printed = [kappa_eq, tau_eq]
     for i in range(2):
-        rhs = sum((printed[j] * (-1 * Mv[i][j]) for j in range(2)), Jet(T))
-        items += jet_items(f"general (M ODE)_{i + 1} = -(M_v0 printed)_{i + 1}", mode[i], rhs)
+        rhs = sum((printed[j] * Mv[i][j] for j in range(2)), Jet(T))
+        items += jet_items(f"general (M ODE)_{i + 1} = (M_v0 printed)_{i + 1}", mode[i], rhs)
     # eq:tauKappaAnalytical: F(theta(s)) solves F' = theta' c F  <=>  dF/dtheta = c F
     lu, lv, dlu, dlv = orthogonal_lambdas(m)
     Fk = (lu * lv * lv * dlu).inverse()
@@ -695,6 +695,11 @@ class SymJet:
         out = [s for js in self.F.values() for s in js]
         return tuple(out) + (self.k, self.t, self.g1, self.g2, self.ku, self.kv, self.tu, self.tv, self.huu,
                              self.huv, self.hvv)
+
+
+def _c(expr):
+    """cancel(together(.)): an exact normal form of a rational function (no simplify)."""
+    return sp.cancel(sp.together(expr))
 
 
 def sym_dot(a, b):
@@ -804,7 +809,7 @@ def _btm_generic(sign):
     II, p, q = FF["II"], FF["p"], FF["q"]
     e3 = [0, 0, 1]
     a, b = sym_dot(J.du, J.u), sym_dot(J.dv, J.v)
-    f = lambda x, y: (x.T * II * y)[0]
+    f = lambda x, y: _c((x.T * II * y)[0])
     items = [
         ("u0~.II u0~ = middle", f(p, p), sign * sym_dot(J.u, sym_cross(wu, e3))),
         ("v0~.II v0~ = middle", f(q, q), sign * sym_dot(J.v, sym_cross(wv, e3))),
@@ -837,9 +842,9 @@ def _gauss_generic():
     FF = sym_fundamental_forms(J, wu, wv)
     II, I, p, q = FF["II"], FF["I"], FF["p"], FF["q"]
     a, b = sym_dot(J.du, J.u), sym_dot(J.dv, J.v)
-    f = lambda F, x, y: (x.T * F * y)[0]
+    f = lambda F, x, y: _c((x.T * F * y)[0])
     nu = -(sym_dot(J.v, J.v) / sym_dot(J.u, J.u)) * a / b
-    items = [("det II/det I = -(u'.u)(v'.v) k^2 - t^2", II.det() / I.det(), -a * b * J.k ** 2 - J.t ** 2),
+    items = [("det II/det I = -(u'.u)(v'.v) k^2 - t^2", _c(II.det()) / _c(I.det()), -a * b * J.k ** 2 - J.t ** 2),
              ("(v'.v) u0~.II u0~ = -(u'.u) v0~.II v0~", b * f(II, p, p), -a * f(II, q, q)),
              ("kappa_u0 = nu kappa_v0", f(II, p, p) / f(I, p, p), nu * f(II, q, q) / f(I, q, q))]
     return Residuals(items, symbols=J.symbols() + FF["syms"], sample_domain=_sample_lattice)
@@ -855,7 +860,7 @@ def _sign_gc_generic():
     sub = {J.F["u2"][0]: 0, J.F["u2"][1]: 0, J.F["v1"][0]: 0, J.F["v1"][1]: 0}
     wu, wv = J.omega()
     FF = sym_fundamental_forms(J, wu, wv)
-    K = (FF["II"].det() / FF["I"].det()).subs(sub)
+    K = (_c(FF["II"].det()) / _c(FF["I"].det())).subs(sub)
     items = [("K = -lu' lv' lu lv k^2 - t^2", K, -dlu * dlv * lu * lv * J.k ** 2 - J.t ** 2)]
     syms = (lu, lv, dlu, dlv, J.k, J.t, J.g1, J.g2) + FF["syms"]
     return Residuals(items, symbols=syms, sample_domain=_sample_lattice)

@@ -48,6 +48,9 @@ class Endpoint:
 
     @property
     def reasons(self):
+        if all(ijk in self.vanishing for ijk in TRIPLES):
+            return ["all creases become coplanar (flat or fully folded state): V_123 = V_234 = V_341 = V_412 = 0"
+                    + (", and Delta = 0 (the two gamma roots merge)" if "Delta" in self.vanishing else "")]
         return [REASONS[k] for k in self.vanishing]
 
     def as_dict(self):

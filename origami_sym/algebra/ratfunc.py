@@ -13,7 +13,6 @@ import flint
 import sympy as sp
 
 _ONE = flint.fmpq_poly([1])
-_ZERO = flint.fmpq_poly([])
 
 
 def _as_poly(value) -> flint.fmpq_poly:

@@ -24,10 +24,8 @@ from __future__ import annotations
 
 from functools import cached_property
 
-import sympy as sp
-
 from origami_sym.algebra.numbers import numeric_sign, to_tower
-from origami_sym.algebra.tower import Elem, Tower
+from origami_sym.algebra.tower import Tower
 from origami_sym.designs.design import TRIPLES, Design
 
 
@@ -184,15 +182,6 @@ class ExactMechanism:
         cols = [self.u, self.v]
         return [[cols[0][r] * inv[0][col] + cols[1][r] * inv[1][col] for col in range(2)] for r in range(3)]
 
-    def sign_at_reference(self, elem: Elem) -> int:
-        return numeric_sign(elem)
-
     def reference_triple_signs(self):
+        """Signs of V_123, V_234, V_341, V_412 at the reference state (eq:MVPreserve)."""
         return {ijk: numeric_sign(self.V(ijk)) for ijk in TRIPLES}
-
-    def to_theta_expr(self, elem: Elem) -> sp.Expr:
-        """A SymPy expression in theta (s -> tan(theta/2), radicals explicit)."""
-        theta = sp.Symbol("theta", real=True)
-        from origami_sym.algebra.tower import S
-
-        return elem.to_sympy().subs(S, sp.tan(theta / 2))

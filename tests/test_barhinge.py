@@ -114,3 +114,35 @@ def test_fold_angle_sign_convention():
     keys, sides = _edges(faces)
     angle = fold_angles_of_edges(coords, faces, keys, sides)[keys.index((0, 2))]
     assert angle > 0
+
+
+def test_uniform_fields_reproduce_the_mechanism(paper_eggbox):
+    """Constant theta, R = I, kappa = 0, y_eff = A_eff x: the construction is exactly the rigid
+    mechanism deformation (all gaps vanish, eq:theGapsDef)."""
+    from origami_sym.barhinge.construct import CellFields, assemble, cell_centres, cellwise_points, gaps
+
+    pattern = pattern_for(paper_eggbox, ell=0.2, M=3, N=4)
+    mech = NumericMechanism(paper_eggbox)
+    theta = 0.3
+    st = mech.state(theta)
+    xbar = cell_centres(pattern)
+    M, N = pattern.M, pattern.N
+    fields = CellFields(theta=np.full((M, N), theta), R=np.broadcast_to(np.eye(3), (M, N, 3, 3)),
+                        y=np.einsum("ij,mnj->mni", st.A_eff, xbar), kappa=np.zeros((M, N, 4)))
+    pts = cellwise_points(pattern, mech, fields)
+    assert max(np.max(np.abs(g)) for g in gaps(pattern, pts).values()) < 1e-14
+    y = assemble(pattern, pts)
+    expected = mechanism_deformation(pattern, st)
+    assert np.allclose(y, expected, atol=1e-14)
+
+
+def test_fields_outside_interval_rejected(paper_miura):
+    from origami_sym.barhinge.construct import CellFields
+
+    f = CellFields(theta=np.array([[0.1, 3.0]]), R=np.zeros((1, 2, 3, 3)), y=np.zeros((1, 2, 3)),
+                   kappa=np.zeros((1, 2, 4)))
+    with pytest.raises(ValueError, match="leaves the mechanism interval"):
+        f.check((-0.5236, 2.618))
+    f.theta[0, 1] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        f.check()

@@ -67,6 +67,10 @@ def build_parser() -> argparse.ArgumentParser:
     vf.add_argument("--printed", action="store_true",
                     help="also evaluate the paper's printed forms of the errata (expected: false)")
 
+    from origami_sym.surface.cli import add_soft_mode_parser
+
+    add_soft_mode_parser(sub)
+
     sh = sub.add_parser("show", help="print the derived closed form of a quantity")
     sh.add_argument("design", metavar="DESIGN")
     sh.add_argument("quantity", metavar="QUANTITY")
@@ -104,6 +108,10 @@ def main(argv=None) -> int:
             return _cmd_verify(args)
         if args.command == "show":
             return _cmd_show(args)
+        if args.command == "soft-mode":
+            from origami_sym.surface.cli import cmd_soft_mode
+
+            return cmd_soft_mode(args)
     except OrigamiSymError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

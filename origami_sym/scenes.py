@@ -60,6 +60,26 @@ def _summary(design, paper_lengths, to_paper=None):
     return err
 
 
+def fig9_modes(n=41):
+    """The six soft modes of Fig. 9 (Fig:MiuraEggboxExample) with their checks and energies."""
+    from origami_sym.surface.output import compute_mode, run_checks
+
+    print("\n== Fig. 9 soft modes (Appendix C 1D solutions; n = %d x %d grid)" % (n, n))
+    print("   mode              theta range         Gauss curvature range     energy (eq:MainLim)   checks")
+    ok = True
+    for design in (miura(), eggbox()):
+        for kind in ("bend", "mixed", "twist"):
+            mode = compute_mode(design, kind, n=(n, n))
+            ch = run_checks(mode)
+            K = ch["gauss_curvature"]
+            theta = mode.fields["theta"]
+            print(f"   {design.label + ' ' + kind:<17} [{theta.min(): .3f}, {theta.max(): .3f}]   "
+                  f"[{K['K_fd_min']: .3e}, {K['K_fd_max']: .3e}]   {ch['energy']['E']:.6f} +- {ch['energy']['quadrature_error_estimate']:.0e}"
+                  f"   {'all pass' if ch['all_passed'] else 'FAILED'}")
+            ok &= ch["all_passed"]
+    return ok
+
+
 def default_scene() -> int:
     print("origami-sym default scene: the paper's Miura and Eggbox (Sec. 5.3, eq:ExamplesBravParam)\n")
     errors = [
@@ -67,8 +87,10 @@ def default_scene() -> int:
         _summary(eggbox(), paper_eggbox_lengths, to_paper=eggbox_paper_parameter),
     ]
     ok = max(errors) < 1e-10
-    print("\nresult:", "agrees with the paper" if ok else "DISAGREES with the paper")
-    return 0 if ok else 1
+    modes_ok = fig9_modes()
+    print("\nresult:", "agrees with the paper" if ok else "DISAGREES with the paper",
+          "| Fig. 9 modes:", "all checks pass" if modes_ok else "SOME CHECKS FAIL")
+    return 0 if ok and modes_ok else 1
 
 
 SCENES = {"default": default_scene}

@@ -369,6 +369,31 @@ def _poisson_link(g):
     return Residuals(items)
 
 
+@identity("final-omega-param", "eq:finalOmegaParam, eq:bendingTwistingModes, eq:omegaParamsSolveAlg",
+          "eq:finalOmegaParam (graph node omega_map) inverts eq:bendingTwistingModes: feeding II (from "
+          "-(grad y)^T grad n) and grad theta (Cartesian, u0~.grad theta = d_u0 theta, v0~.grad theta = d_v0 theta) "
+          "into omega_map returns omega_u0, d_u0 theta, omega_v0, d_v0 theta of eq:omegaParamsSolveAlg",
+          "design", _TOWER + _BASIS)
+def _final_omega(g):
+    m = g["mechanism"]
+    T = m.tower
+    L = g["omega_map"]
+    items = []
+    for name, (k, t, g1, g2) in _basis_params(T):
+        F, wu, wv = _forms_for(m, (k, t, g1, g2))
+        (p1, p2), (q1, q2) = F.u0, F.v0
+        # grad theta from [u0~ v0~]^T grad theta = (g1, g2)
+        gx = (q2 * g1 - p2 * g2) / F.A0
+        gy = (-q1 * g1 + p1 * g2) / F.A0
+        x = [F.II[0][0], F.II[0][1], F.II[1][0], F.II[1][1], gx, gy]
+        out = [sum((L[r][c] * x[c] for c in range(6)), T.zero()) for r in range(8)]
+        want = wu + [g1] + wv + [g2]
+        labels = ["omega_u0_1", "omega_u0_2", "omega_u0_3", "d_u0 theta", "omega_v0_1", "omega_v0_2", "omega_v0_3",
+                  "d_v0 theta"]
+        items += [(f"L(II, grad theta) -> {lbl} ({name})", out[r], want[r]) for r, lbl in enumerate(labels)]
+    return Residuals(items)
+
+
 # -----------------------------------------------------------------------------------
 # 3. Gauss curvature, eq:signGC
 # -----------------------------------------------------------------------------------
@@ -424,6 +449,7 @@ def _sign_gc(g):
     for n1, n2, p, q, K_pq, F in _gauss_pairs(m):
         closed = -(dlu * dlv * lu * lv) * p[0] * q[0] - p[1] * q[1]
         items.append((f"K({n1},{n2}) = -lu' lv' lu lv k k - t t", K_pq, closed))
+    items.append(("det I = (lambda_u lambda_v/A0)^2 > 0", F.det(F.I), (lu * lv / F.A0) ** 2))
     items.append(("lambda_u' = u'.e1 (u'.e2 = 0)", m.du[1], m.tower.zero()))
     items.append(("lambda_v' = v'.e2 (v'.e1 = 0)", m.dv[0], m.tower.zero()))
     return Residuals(items)
@@ -493,7 +519,6 @@ def derived_M(m):
     """M(theta, g) derived from the compatibility condition: the coefficient of g_k x_j
     (x = (kappa, tau)) in -(in-plane compatibility residual), as M[k][i][j]."""
     comp = compatibility_jets(m)
-    T = m.tower
     out = []
     for gk in ("g1", "g2"):
         out.append([[-comp[i].coefficient((gk, xj)) for xj in ("k", "t")] for i in range(2)])
@@ -517,6 +542,48 @@ def _pde_items(g, M=None):
           "(graph nodes Gamma, Lambda, M_u0, M_v0, M)", "design", _TOWER + _JET)
 def _pde(g):
     return Residuals(_pde_items(g))
+
+
+def _det3(M):
+    return (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+            + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]))
+
+
+def brioschi_numerator(E, F, G, d1, d2, zero):
+    """(EG - F^2)^2 K by the Brioschi formula in coordinates with derivatives d1, d2
+    (here eta = lattice coordinates, x = eta_1 u0~ + eta_2 v0~: d1 = d_u0, d2 = d_v0)."""
+    half = lambda x: x * sp.Rational(1, 2) if isinstance(x, sp.Basic) else x * x.tower.const(sp.Rational(1, 2))
+    E1, E2, F1, F2, G1, G2 = d1(E), d2(E), d1(F), d2(F), d1(G), d2(G)
+    E22, F12, G11 = d2(E2), d2(F1), d1(G1)
+    first = [[-half(E22) + F12 - half(G11), half(E1), F1 - half(E2)],
+             [F2 - half(G1), E, F],
+             [half(G2), F, G]]
+    second = [[zero, half(E2), half(G1)],
+              [half(E2), E, F],
+              [half(G1), F, G]]
+    return _det3(first) - _det3(second)
+
+
+@identity("gamma-equation-gauss", "eq:GenPDESurf, eq:firstFund, eq:signGC",
+          "the Gamma equation is Gauss's equation: with I = A_eff^T A_eff(theta(x)) (lattice-coordinate metric "
+          "E = |u|^2, F = u.v, G = |v|^2), the intrinsic (Brioschi) Gauss curvature satisfies "
+          "A K = nabla_0^perp.[Gamma nabla_0 theta] identically in the jet of theta; with K = (k,t).Lambda(k,t)/A "
+          "(gauss-curvature) this is the Gamma equation", "design", _TOWER + _JET)
+def _gamma_gauss(g):
+    m = g["mechanism"]
+    T = m.tower
+    du, dv = _directional_rules(T)
+    E, F, G = (Jet.const(T, x) for x in (dot(m.u, m.u), dot(m.u, m.v), dot(m.v, m.v)))
+    num = brioschi_numerator(E, F, G, lambda P: _d(P, du), lambda P: _d(P, dv), Jet(T))
+    A = g["A"]
+    AK = num * (A * A * A).inverse()  # (EG - F^2)^2 = A^4
+    Gm = g["Gamma"]
+    g1, g2 = _jets(T, ("g1", "g2"))
+    Gg = [g1 * Gm[i][0] + g2 * Gm[i][1] for i in range(2)]
+    div = _d(Gg[0], dv) - _d(Gg[1], du)
+    items = jet_items("A K (Brioschi) = nabla_0^perp.[Gamma nabla_0 theta]", AK, div)
+    items.append(("EG - F^2 = A^2", E.coefficient(()) * G.coefficient(()) - F.coefficient(()) ** 2, A * A))
+    return Residuals(items)
 
 
 # -----------------------------------------------------------------------------------
@@ -663,7 +730,7 @@ class SymJet:
     def dtheta(self, expr):
         """d/dtheta of an expression in the lattice jets."""
         out = 0
-        for f, js in self.F.items():
+        for js in self.F.values():
             for j in range(self.order):
                 out += sp.diff(expr, js[j]) * js[j + 1]
         return out
@@ -698,8 +765,8 @@ class SymJet:
 
 
 def _c(expr):
-    """cancel(together(.)): an exact normal form of a rational function (no simplify)."""
-    return sp.cancel(sp.together(expr))
+    """cancel: an exact normal form p/q of a rational function (no simplify)."""
+    return sp.cancel(expr)
 
 
 def sym_dot(a, b):
@@ -734,6 +801,13 @@ def printed_gen_pde(J):
     return gamma_eq, msys, dict(Gamma=Gam, Lambda=Lam, M_u0=Mu, M_v0=Mv, M=M)
 
 
+def _cached(build):
+    """Structural builders are deterministic and slow-ish: build once per process."""
+    import functools
+
+    return functools.lru_cache(maxsize=None)(build)
+
+
 def _sample_lattice(sym):
     return (0.5, 2.0) if str(sym).endswith("_0") else (-2.0, 2.0)
 
@@ -744,6 +818,7 @@ def _sample_lattice(sym):
           "the M system, with Gamma, Lambda, M_u0, M_v0, M(theta, g) exactly as printed (M12 without the comma)",
           "structural", "generic jet symbols (u_i, v_i and 3 theta-derivatives; kappa, tau, nabla_0 theta and "
                         "their derivatives), total derivatives by the chain rule; cancel")
+@_cached
 def _pde_generic():
     J = SymJet()
     wu, wv = J.omega()
@@ -760,6 +835,7 @@ def _pde_generic():
           "for any planar u, v (A != 0): omega_u0 x v + d_u0 theta v' = omega_v0 x u + d_v0 theta u' identically, "
           "and omega_u0.v' - omega_v0.u' = tau (u.v)' (= 0 since u.v = u0.v0 is constant)", "structural",
           "generic symbols; cancel")
+@_cached
 def _alg_generic():
     J = SymJet(order=1)
     wu, wv = J.omega()
@@ -772,23 +848,25 @@ def _alg_generic():
 
 
 def sym_fundamental_forms(J, wu, wv, r=CAYLEY):
-    """Structural I, II (Cartesian) with generic reference lattice p = u0~, q = v0~."""
+    """Structural I, II (Cartesian) with generic reference lattice p = u0~, q = v0~.
+
+    Entries are kept as (expanded polynomial)/(A0^k): [u0~ v0~]^-1 = adj/A0."""
     p1, p2, q1, q2 = sp.symbols("p1 p2 q1 q2", real=True)
     R = cayley_rotation(r)
     U0 = sp.Matrix([[p1, q1], [p2, q2]])
     A0 = U0.det()
+    adj = U0.adjugate()
     UV = sp.Matrix([[J.u[0], J.v[0]], [J.u[1], J.v[1]], [0, 0]])
-    Ae = UV * U0.inv()
-    grad_y = R * Ae
-    c = grad_y[:, 0].cross(grad_y[:, 1])
-    ratio = J.A / A0
-    n = c / ratio  # = R e3 when A/A0 > 0
+    ex = lambda M: M.applyfunc(sp.expand)
+    gy = ex(R * UV * adj)  # grad y = R A_eff = gy/A0
+    c = ex(gy[:, 0].cross(gy[:, 1]))  # d1 y x d2 y = c/A0^2
     e3 = sp.Matrix([0, 0, 1])
-    dn = sp.Matrix.hstack(R * sp.Matrix(wu).cross(e3), R * sp.Matrix(wv).cross(e3)) * U0.inv()
-    II = -grad_y.T * dn
-    I = grad_y.T * grad_y
-    return dict(I=I, II=II, n=n, c=c, R=R, Ae=Ae, p=sp.Matrix([p1, p2]), q=sp.Matrix([q1, q2]), A0=A0,
-                syms=(p1, p2, q1, q2))
+    dn = ex(sp.Matrix.hstack(R * sp.Matrix(wu).cross(e3), R * sp.Matrix(wv).cross(e3)) * adj)  # grad n = dn/A0
+    II = ex(-gy.T * dn) / A0 ** 2
+    I = ex(gy.T * gy) / A0 ** 2
+    n = c / (A0 * J.A)  # c/A0^2 divided by |c/A0^2| = A/A0 (A, A0 > 0)
+    return dict(I=I, II=II, n=n, c=c / A0 ** 2, R=R, Ae=UV * adj / A0, p=sp.Matrix([p1, p2]),
+                q=sp.Matrix([q1, q2]), A0=A0, syms=(p1, p2, q1, q2))
 
 
 @identity("bending-twisting-modes-generic", "eq:bendingTwistingModes, eq:theFunds",
@@ -797,7 +875,8 @@ def sym_fundamental_forms(J, wu, wv, r=CAYLEY):
           "u0~.II v0~ = -u.(omega_v0 x e3) = v0~.II u0~ = -v.(omega_u0 x e3) = A tau; n = R e3",
           "structural", "generic symbols, R an exact rational rotation; cancel",
           erratum="eq:bendingTwistingModes",
-          printed=lambda: _btm_generic(+1))
+          printed=_cached(lambda: _btm_generic(+1)))
+@_cached
 def _btm_generic_proved():
     return _btm_generic(-1)
 
@@ -836,6 +915,7 @@ def _btm_generic(sign):
           "for any planar u, v: K = det II/det I = -(u'.u)(v'.v) kappa^2 - tau^2; (v'.v) u0~.II u0~ = "
           "-(u'.u) v0~.II v0~; kappa_u0 = nu kappa_v0 with nu = -(|v|^2/|u|^2)(u'.u)/(v'.v)",
           "structural", "generic symbols; cancel")
+@_cached
 def _gauss_generic():
     J = SymJet(order=1)
     wu, wv = J.omega()
@@ -854,6 +934,7 @@ def _gauss_generic():
           "u = lambda_u e1, v = lambda_v e2 (any such design, generic lambda's > 0 and derivatives, any "
           "orthogonal reference lattice): det II/det I = -lambda_u' lambda_v' lambda_u lambda_v kappa^2 - tau^2",
           "structural", "generic symbols; cancel")
+@_cached
 def _sign_gc_generic():
     J = SymJet(order=1)
     lu, lv, dlu, dlv = J.F["u1"][0], J.F["v2"][0], J.F["u1"][1], J.F["v2"][1]
@@ -864,3 +945,31 @@ def _sign_gc_generic():
     items = [("K = -lu' lv' lu lv k^2 - t^2", K, -dlu * dlv * lu * lv * J.k ** 2 - J.t ** 2)]
     syms = (lu, lv, dlu, dlv, J.k, J.t, J.g1, J.g2) + FF["syms"]
     return Residuals(items, symbols=syms, sample_domain=_sample_lattice)
+
+
+@identity("gamma-equation-gauss-generic", "eq:GenPDESurf, eq:firstFund",
+          "for any planar u(theta), v(theta) with u.v constant: A K_Brioschi(E = |u|^2, F = u.v, G = |v|^2) = "
+          "nabla_0^perp.[Gamma nabla_0 theta] (Gamma as printed), identically in the jet of theta",
+          "structural", "generic jet symbols; u.v constant imposed as F = u0.v0 (a symbol), (u.v)' = 0 "
+                        "eliminating v2'; cancel")
+@_cached
+def _gamma_gauss_generic():
+    J = SymJet()
+    c = sp.Symbol("c_uv", real=True)
+    E, G = sym_dot(J.u, J.u), sym_dot(J.v, J.v)
+    num = brioschi_numerator(E, c, G, lambda P: J.D(P, "u"), lambda P: J.D(P, "v"), 0)
+    # u.v = c constant: its theta-derivatives vanish; use them to eliminate v2', v2''
+    uv = sym_dot(J.u, J.v)
+    d1 = J.dtheta(uv)
+    d2 = J.dtheta(d1)
+    v2 = J.F["v2"]
+    s1 = sp.solve(d1, v2[1])[0]
+    s2 = sp.solve(d2.subs(v2[1], s1), v2[2])[0]
+    sub = {v2[2]: s2, v2[1]: s1}
+    _, _, parts = printed_gen_pde(J)
+    Gam = parts["Gamma"]
+    Gg = [Gam[i][0] * J.g1 + Gam[i][1] * J.g2 for i in range(2)]
+    div = J.D(Gg[0], "v") - J.D(Gg[1], "u")
+    lhs = _c(num.subs(sub) / (E * G - c ** 2) ** 2 * J.A).subs(c, uv)
+    items = [("A K (Brioschi) = nabla_0^perp.[Gamma nabla_0 theta]", _c(lhs.subs(sub)), _c(div.subs(sub)))]
+    return Residuals(items, symbols=J.symbols(), sample_domain=_sample_lattice)

@@ -1,0 +1,88 @@
+"""Origami deformations built from a soft mode of the surface theory, and their energies.
+
+This module samples a computed 1D soft mode (:mod:`origami_sym.surface`) on the cell
+centres of a pattern of cell size l, builds the cell-based construction of Sec. 4.2
+and evaluates the bar-and-hinge energy. Implemented: the *naive* ansatz
+(omega = xi = d = 0 in eq:cellwise1-3). The corrected ansatz needs the auxiliary
+fields of eq:theAuxPDE0 / eq:dSolve, which are not solved yet (see README status).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from origami_sym.barhinge.construct import CellFields, assemble, cellwise_points, gaps
+from origami_sym.barhinge.energy import BarHingeModel, energies
+from origami_sym.barhinge.pattern import Pattern
+
+
+def pattern_in_domain(mode, ell):
+    """The largest M x N block of cells of size ``ell`` inside the mode's parallelogram domain,
+    and the in-plane position of its cell (0, 0) centre."""
+    dom = mode.domain
+    U0 = mode.coeffs.U0  # columns u0~, v0~
+    # lattice coordinates of the domain's edge vectors
+    lam = np.linalg.solve(U0, np.stack([dom.d1, dom.d2], axis=1))
+    L1, L2 = abs(lam[0, 0]) + abs(lam[0, 1]), abs(lam[1, 0]) + abs(lam[1, 1])
+    M, N = int(np.floor(L1 / ell)) - 1, int(np.floor(L2 / ell)) - 1
+    if M < 2 or N < 2:
+        raise ValueError(f"cell size l = {ell} is too large for the domain (fits {M + 1} x {N + 1} cells; "
+                         "need at least 3 x 3)")
+    corner = dom.center - 0.5 * (U0 @ np.array([L1, L2]))
+    origin = corner + ell * U0 @ np.array([1.0, 1.0])
+    t_r = np.array(mode.design.floats, dtype=float)
+    return Pattern(float(ell), M, N, t_r), origin
+
+
+def cell_fields(mode, pattern, origin, naive=True):
+    """The fields of eq:cellwise1-3 at the cell centres (eq:theKappaFields for kappa)."""
+    if not naive:
+        raise NotImplementedError("the corrected ansatz needs the auxiliary fields of eq:theAuxPDE0")
+    U0 = mode.coeffs.U0
+    m, n = np.meshgrid(np.arange(pattern.M), np.arange(pattern.N), indexing="ij")
+    xbar = origin + pattern.ell * (m[..., None] * U0[:, 0] + n[..., None] * U0[:, 1])
+    s = xbar @ np.asarray(mode.params["direction"])
+    f = mode.profile.fields(s)
+    c = f.c
+    z = np.concatenate([f.omega_u0, f.dtheta_u0[..., None], f.omega_v0, f.dtheta_v0[..., None]], axis=-1)
+    kappa = np.einsum("...ij,...j->...i", c.B, z)
+    R, y = _line_fields(mode).at(xbar)
+    return CellFields(theta=f.theta, R=R, y=y, kappa=kappa), xbar
+
+
+def _line_fields(mode):
+    from origami_sym.surface.fields1d import LineFields
+
+    cached = mode.__dict__.get("_line_fields")
+    if cached is None:
+        cached = mode.__dict__["_line_fields"] = LineFields(mode)
+    return cached
+
+
+def recover(mode, ell, model=None, naive=True):
+    """One level of the convergence study: the deformed pattern, its energies and error measures."""
+    from origami_sym.kinematics.numeric import NumericMechanism
+
+    pattern, origin = pattern_in_domain(mode, ell)
+    fields, _ = cell_fields(mode, pattern, origin, naive=naive)
+    fields.check()
+    mech = NumericMechanism(mode.design)
+    pts = cellwise_points(pattern, mech, fields)
+    y = assemble(pattern, pts)
+    out = energies(pattern, y, model or BarHingeModel())
+    x = pattern.reference()
+    xhat = origin + x[..., :2]
+    _, y_eff = _line_fields(mode).at(xhat)
+    dist = np.linalg.norm(y - y_eff, axis=-1)
+    g = gaps(pattern, pts)
+    return {
+        "ell": ell, "cells": [pattern.M, pattern.N], "vertices": int(np.prod(pattern.shape)),
+        "max_strain": float(np.max(np.abs(out["strain"]))), "max_psi": float(np.max(np.abs(out["psi"]))),
+        "max_dist": float(np.max(dist)), "max_gap": float(max(np.max(np.abs(v)) for v in g.values())),
+        "E_str": out["E_str"], "E_bend": out["E_bend"], "E_fold": out["E_fold"],
+    }
+
+
+def fitted_order(ells, values):
+    """Least-squares slope of log(value) against log(l)."""
+    return float(np.polyfit(np.log(ells), np.log(values), 1)[0])

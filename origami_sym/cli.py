@@ -70,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     from origami_sym.surface.cli import add_soft_mode_parser
 
     add_soft_mode_parser(sub)
+    from origami_sym.barhinge.cli import add_recovery_parser
+
+    add_recovery_parser(sub)
 
     sh = sub.add_parser("show", help="print the derived closed form of a quantity")
     sh.add_argument("design", metavar="DESIGN")
@@ -108,6 +111,10 @@ def main(argv=None) -> int:
             return _cmd_verify(args)
         if args.command == "show":
             return _cmd_show(args)
+        if args.command == "recovery":
+            from origami_sym.barhinge.cli import cmd_recovery
+
+            return cmd_recovery(args)
         if args.command == "soft-mode":
             from origami_sym.surface.cli import cmd_soft_mode
 

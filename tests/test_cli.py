@@ -111,3 +111,18 @@ def test_help_documents_syntax_and_quantities():
     out = subprocess.run([sys.executable, "-m", "origami_sym.cli", "eval", "--help"], capture_output=True,
                          text=True, check=True).stdout
     assert "miura(" in out and "sector_angles(" in out and "K_u0" in out and "nu" in out
+
+
+def test_recovery_json_and_fold(capsys, tmp_path):
+    code, out, _ = run(capsys, "recovery", EGGBOX, "--levels", "3", "4", "--json", "--fold-dir", str(tmp_path))
+    assert code == 0
+    data = json.loads(out)
+    rows = data["levels"]["naive"]
+    assert [r["level"] for r in rows] == [3, 4]
+    for key in ("ell", "max_strain", "max_psi", "max_dist", "E_str", "E_bend", "E_fold"):
+        assert all(key in r for r in rows)
+    assert rows[1]["max_strain"] < rows[0]["max_strain"] and data["E_eff"] > 0
+    assert data["levels"]["corrected"] is None  # not implemented, and said so
+    ref = json.loads((tmp_path / "reference_3.fold").read_text())
+    dfm = json.loads((tmp_path / "deformed_3.fold").read_text())
+    assert len(ref["vertices_coords"]) == len(dfm["vertices_coords"]) == rows[0]["vertices"]

@@ -162,8 +162,8 @@ def _sampled_structural(res, graph):
             subs[sym] = sp.Rational(rng.uniform(lo, hi)).limit_denominator(10**6)
         for dps in SAMPLE_DPS:
             for name, lhs, rhs in res.items:
-                a = sp.N(sp.sympify(lhs).subs(subs), dps)
-                b = sp.N(sp.sympify(rhs).subs(subs), dps)
+                a = sp.N(sp.sympify(lhs).xreplace(subs), dps)
+                b = sp.N(sp.sympify(rhs).xreplace(subs), dps)
                 scale = max(abs(a), abs(b), 1)
                 if abs(a - b) > sp.Float(10, dps) ** (10 - dps) * scale:
                     return False, f"{name}: |lhs - rhs| = {sp.N(abs(a - b), 5)} at a random point, {dps} digits"

@@ -2,7 +2,8 @@
 
 b_ij^+- = |(t_i^r +- t_j^r) x (t_i^r x t_j^r)|^2 / (|t_i^r +- t_j^r| |t_i^r x t_j^r|^2) = |t_i^r +- t_j^r|
 (the cross product is orthogonal to both factors). The first-order panel bending
-angles are psi = l b_ij^-+ kappa (eq:psiResult1-2), so the panel energy
+angles are psi = +-l b_ij^-+ kappa (eq:psiResult1-2; the sign is - for P1 and P3 with the
+angles of eq:getBendAngles, see docs/paper-errata.md - irrelevant for the even energy), so the panel energy
 |t_i x t_j| l^{2+alpha_b} Phi(psi) of eq:EbendUgly is
 l^4 |u0 x v0| b_i kappa_i^2 + O(l^5) with
 

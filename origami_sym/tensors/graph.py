@@ -37,12 +37,27 @@ def node(name, label, description, deps=(), shape=()):
     return register
 
 
-class DerivationGraph:
-    """Lazily derived nodes for one design; ``cache=True`` uses the on-disk cache."""
+# "exact": ExactMechanism (quadratic tower, the proof path); "symbolic": SymbolicMechanism
+# (SymPy expressions in theta of the stable construction, for origami_sym.codegen).
+BACKENDS = ("exact", "symbolic")
 
-    def __init__(self, design, hessians=None, cache=False):
+
+class DerivationGraph:
+    """Lazily derived nodes for one design; ``cache=True`` uses the on-disk cache.
+
+    ``backend="symbolic"`` builds the same nodes from
+    :class:`origami_sym.kinematics.symbolic.SymbolicMechanism` (elements are SymPy
+    expressions in theta, used by the code generator); the default is the exact tower.
+    """
+
+    def __init__(self, design, hessians=None, cache=False, backend="exact"):
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+        if cache and backend != "exact":
+            raise ValueError("the disk cache stores exact tower nodes only (backend='exact')")
         self.design = design
         self.hessian_spec = hessians
+        self.backend = backend
         self._values = {}
         self.derived = []  # names in the order they were derived in this process
         self.loaded = []  # names read from the disk cache
@@ -82,6 +97,10 @@ def _mat_d(m):
 # kinematics ----------------------------------------------------------------------
 @node("mechanism", "eq:MechConstruct1", "exact mechanism t_i(theta) (Appendix A)")
 def _mechanism(g):
+    if getattr(g, "backend", "exact") == "symbolic":
+        from origami_sym.kinematics.symbolic import SymbolicMechanism
+
+        return SymbolicMechanism(g.design)
     return ExactMechanism(g.design)
 
 
@@ -210,9 +229,15 @@ class Stiffness:
         """Sum b_k P_k as tower elements (adjoins the moduli's radicals: slow for deep towers)."""
         out = [[tower.zero()] * 4 for _ in range(4)]
         for k, P in self.terms.items():
-            bk = to_tower(self.moduli[k], tower, where="bending modulus")
+            bk = _modulus(self.moduli[k], tower)
             out = [[out[i][j] + bk * P[i][j] for j in range(4)] for i in range(4)]
         return out
+
+
+def _modulus(b, tower):
+    """A bending modulus (exact SymPy number) as an element of ``tower`` (any backend)."""
+    number = getattr(tower, "number", None)
+    return number(b) if number is not None else to_tower(b, tower, where="bending modulus")
 
 
 def stiffness_vectors(m):

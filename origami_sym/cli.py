@@ -305,8 +305,9 @@ def _cmd_verify(args):
                   + ("  (the paper's formula as printed is wrong)" if r.status == "false" else ""))
         total = sum(r.seconds for r in results)
         n_ok = sum(r.status == "proved" for r in results)
-        print(f"{n_ok}/{len(results)} proved in {total:.2f} s")
-    return 0 if all(r.status == "proved" for r in results) else 1
+        n_na = sum(r.status == "n/a" for r in results)
+        print(f"{n_ok}/{len(results) - n_na} proved in {total:.2f} s" + (f" ({n_na} not applicable)" if n_na else ""))
+    return 0 if all(r.status in ("proved", "n/a") for r in results) else 1
 
 
 def _cmd_show(args):

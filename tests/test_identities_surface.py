@@ -64,7 +64,7 @@ def test_structural_identities_proved_in_both_tiers():
 
 def test_orthogonal_identities_refuse_a_non_orthogonal_design(designs):
     results = verify(designs["generic"], tier="exact", keys=ORTHOGONAL_KEYS)
-    assert all(r.status == "error" and "NotApplicable" in r.detail for r in results)
+    assert results and all(r.status == "n/a" and "lattice" in r.detail for r in results)
 
 
 @pytest.mark.parametrize("name", ["miura", "eggbox", "generic"])

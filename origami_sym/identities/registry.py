@@ -50,6 +50,10 @@ class Identity:
 IDENTITIES: dict = {}
 
 
+class NotApplicable(ValueError):
+    """Raised by a builder whose hypotheses the design does not meet (e.g. u.v = 0 only)."""
+
+
 def identity(key, label, statement, kind, method, erratum=None, printed=None, tags=()):
     """Decorator registering a residual builder as an :class:`Identity`."""
 

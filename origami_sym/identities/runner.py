@@ -10,7 +10,7 @@ import mpmath
 import sympy as sp
 
 from origami_sym.algebra.numbers import _mpq
-from origami_sym.identities.registry import IDENTITIES, Identity, Residuals
+from origami_sym.identities.registry import IDENTITIES, Identity, NotApplicable, Residuals
 
 SAMPLE_POINTS = 4
 SAMPLE_DPS = (50, 100)
@@ -23,7 +23,7 @@ class Result:
     statement: str
     kind: str
     tier: str  # "exact" or "sampled"
-    status: str  # "proved" | "false" | "error"
+    status: str  # "proved" | "false" | "error" | "n/a" (hypotheses not met by the design)
     method: str
     seconds: float
     detail: str = ""
@@ -102,6 +102,8 @@ def _run_one(ident, builder, tier, graph):
         else:
             ok, detail = (_sampled_design if ident.kind == "design" else _sampled_structural)(res, graph)
         status = "proved" if ok else "false"
+    except NotApplicable as exc:  # the design does not meet the identity's hypotheses
+        status, detail = "n/a", str(exc)
     except Exception as exc:  # reported, never hidden: an identity that errors is not proved
         status, detail = "error", f"{type(exc).__name__}: {exc}"
     method = ident.method if tier == "exact" else (

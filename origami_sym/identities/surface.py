@@ -37,7 +37,7 @@ import itertools
 import sympy as sp
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
-from origami_sym.identities.registry import Residuals, identity
+from origami_sym.identities.registry import NotApplicable, Residuals, identity
 from origami_sym.kinematics.exact import cross, dot
 
 _TOWER = "canonical form in the quadratic tower Q(s)[r_1..r_n], s = tan(theta/2)"
@@ -47,10 +47,6 @@ _JET = ("; the jet (kappa, tau, nabla_0 theta, first derivatives of kappa, tau, 
         "theta) is a set of formal polynomial variables outside the tower, coefficients compared monomial "
         "by monomial")
 PARAMS = ("kappa", "tau", "g1", "g2")  # g = nabla_0 theta = (d_u0 theta, d_v0 theta)
-
-
-class NotApplicable(ValueError):
-    """The identity's hypothesis (e.g. u.v = 0) fails for this design."""
 
 
 # -----------------------------------------------------------------------------------

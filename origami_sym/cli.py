@@ -203,15 +203,13 @@ def _hessian(text):
 
 def _cmd_eval(args):
     from origami_sym.designs.parse import parse_design
-    from origami_sym.kinematics.quantities import DEFAULT_EVAL
+    from origami_sym.kinematics.quantities import DEFAULT_EVAL, QUANTITIES
 
     names = list(args.quantity) if args.quantity else [*DEFAULT_EVAL, "interval"]
     _check_names(names)
     design = parse_design(args.design)
     theta = _theta_values(args.theta)
     hessian = _hessian(args.bending_hessian)
-    from origami_sym.kinematics.quantities import QUANTITIES
-
     numeric_names = [n for n in names if n != "interval"]
     kin_names = [n for n in numeric_names if n in QUANTITIES]
     values, interval = evaluate(design, kin_names, theta, outside=args.outside)
@@ -248,8 +246,13 @@ def _tensor_values(design, names, theta, hessian, interval, outside):
     graph = DerivationGraph(_rationalized(design), hessians=hessian)
     out = {}
     for name in names:
-        val = np.array(node_array(graph, name, theta), dtype=float)
-        val[~inside] = np.nan
+        # evaluate inside only: past an end the radicals may be complex (the branch is lost)
+        part = np.array(node_array(graph, name, theta[inside]), dtype=float) if inside.any() else None
+        shape = (len(theta),) + (part.shape[1:] if part is not None else
+                                 np.array(node_array(graph, name, [0.0])).shape[1:])
+        val = np.full(shape, np.nan)
+        if part is not None:
+            val[inside] = part
         out[name] = val
     return out
 

@@ -71,6 +71,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_soft_mode_parser(sub)
     from origami_sym.barhinge.cli import add_recovery_parser
+    from origami_sym.codegen.cli import add_generate_parser
+
+    add_generate_parser(sub)
 
     add_recovery_parser(sub)
 
@@ -111,6 +114,10 @@ def main(argv=None) -> int:
             return _cmd_verify(args)
         if args.command == "show":
             return _cmd_show(args)
+        if args.command == "generate":
+            from origami_sym.codegen.cli import cmd_generate
+
+            return cmd_generate(args)
         if args.command == "recovery":
             from origami_sym.barhinge.cli import cmd_recovery
 

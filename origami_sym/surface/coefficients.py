@@ -4,8 +4,10 @@ The narrow numeric interface between the mechanism and the soft-mode solver. Eve
 here is computed from :class:`origami_sym.kinematics.numeric.NumericMechanism` (first
 derivatives u', v', t_i'), plus the only second-order information the surface theory
 needs: p_theta = d(u.u')/dtheta and q_theta = d(v.v')/dtheta, in closed form from
-frame-invariant scalars (derivation below). A generated fast module (``origami_sym.codegen``)
-can replace this class as long as it offers the same methods.
+frame-invariant scalars (derivation below). For the bundled designs (paper Miura, paper
+Eggbox, the generic design) Gamma, Lambda, M_u0, M_v0, their theta-derivatives (hence M),
+K and B are taken from the generated modules (``origami_sym.codegen.load``); the numeric
+path above remains for every other design and is cross-checked against them in the tests.
 
 Notation (Sec. 5.1): p = u.u', q = v.v', A = e3.(u x v).
 
@@ -88,6 +90,10 @@ class Coefficients:
         v0 = np.array([float(x) for x in design.v0][:2])
         self.U0 = np.stack([u0, v0], axis=1)  # columns u0~, v0~
         self._cache = (None, None)
+        # the generated module of a bundled design supplies Gamma, Lambda, M_u0, M_v0 (and their
+        # theta-derivatives for M), K and B; it is built for the default Hessian and gauge
+        self.generated = (_generated_module(design) if gauge is None and hessians is None and not printed_moduli
+                          else None)
 
     # -- the one evaluation ---------------------------------------------------------------
     def evaluate(self, theta):
@@ -164,6 +170,12 @@ class Coefficients:
         r4 = np.concatenate([zr, np.concatenate([cross(t1, t2), dot(dt[..., 0, :], t2)[..., None]], -1)
                              / dot(t4, cross(t2, t1))[..., None]], -1)
         c.B = np.stack([r1, r2, r3, r4], axis=-2)
+        c.source = "numeric mechanism"
+        if self.generated is not None:
+            for name in _GENERATED:
+                setattr(c, name, getattr(self.generated, name)(th, outside="nan"))
+            c.Gamma_u0, c.Gamma_v0 = c.Gamma[..., 0, :], c.Gamma[..., 1, :]
+            c.source = f"generated module {self.generated.__name__}"
         self._cache = (key, c)
         return c
 
@@ -174,9 +186,10 @@ class Coefficients:
         raise AttributeError(name)
 
     def M(self, theta, gvec):
-        """M(theta, g) of eq:GenPDESurf (columns kappa, tau), g = (g1, g2) broadcastable."""
+        """M(theta, g) of eq:GenPDESurf (columns kappa, tau), g = (g1, g2) broadcastable; from the
+        generated M_u0', M_v0' when a generated module is in use (the printed form, proved equal)."""
         c = self.evaluate(theta)
-        return m_matrix(c, gvec)
+        return m_matrix_printed(c, gvec) if self.generated is not None else m_matrix(c, gvec)
 
     def interior_margin(self, theta):
         """Distance of theta to the nearer interval end (inf when the interval is unknown)."""
@@ -184,6 +197,26 @@ class Coefficients:
             return np.inf
         th = np.asarray(theta, dtype=float)
         return np.minimum(th - self.interval[0], self.interval[1] - th)
+
+
+_GENERATED = ("Gamma", "Lambda", "M_u0", "M_v0", "dM_u0", "dM_v0", "K_u0", "K_v0", "B")
+
+
+def _generated_module(design):
+    """The generated module (origami_sym.codegen.load) of a bundled design, or None."""
+    from origami_sym.codegen.generator import BUNDLED
+    from origami_sym.designs.parse import parse_design
+
+    for slug, (text, _) in BUNDLED.items():
+        ref = parse_design(text)
+        if ref.t_r == design.t_r:
+            from origami_sym.codegen import load
+
+            try:
+                return load(slug)
+            except Exception:  # a missing/unloadable module only means: use the numeric path
+                return None
+    return None
 
 
 _FIELDS = ("u", "v", "du", "dv", "A", "dA", "p", "q", "dp", "dq", "Gamma", "Gamma_u0", "Gamma_v0", "Lambda",

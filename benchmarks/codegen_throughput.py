@@ -195,7 +195,7 @@ def run(full=False, log=print):
             log(f"{slug} {q} (b) {out['b']['rate']:.3g}/s gen {t_b:.1f}s")
         else:
             out["b"] = dict(rate=None, n=0, err=None, gen=None,
-                            note=f"tree of {nodes:.2e} nodes; not run by default (--full): see RESULTS.md")
+                            note=f"tree of {nodes:.2e} nodes; run with --full (about 2 x 8 min), see below")
         # (d) mpmath twin
         th_mp = np.linspace(lo + 1e-3, hi - 1e-3, 100)
         ref_mp = None
@@ -219,7 +219,8 @@ def run(full=False, log=print):
             env = {THETA: sp.Float(float(t), 30)}  # the exact binary value of the float
             for sym, ex in reps:
                 env[sym] = ex.evalf(30, subs=env)
-            vals.append([mpmath.mpf(str(e.evalf(30, subs=env))) for e in red])
+            with mpmath.workdps(40):  # keep the 30 digits when converting
+                vals.append([mpmath.mpf(str(e.evalf(30, subs=env))) for e in red])
         r_e = len(th_e) / (time.perf_counter() - t0)
         with mpmath.workdps(60):
             ref_e = np.array(node_value(graph, q, th_e, dps=60), dtype=object)

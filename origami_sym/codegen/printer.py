@@ -19,7 +19,6 @@ from __future__ import annotations
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
-from origami_sym.kinematics.symbolic import HalfCos, HalfSin, SqrtPos
 
 
 def is_dyadic(q) -> bool:
@@ -27,7 +26,9 @@ def is_dyadic(q) -> bool:
 
 
 class KernelPrinter(StrPrinter):
-    """``angles``: angle Symbol -> (sign_c, name_h, name_l, sign_cpi, name_pi_h, name_pi_l)."""
+    """Prints the prelude (theta-free) lines; HalfSin/HalfCos/SqrtPos via _print_<class name>.
+
+    ``angles``: angle Symbol -> (sign_c, name_h, name_l, sign_cpi, name_pi_h, name_pi_l)."""
 
     printmethod = "_kernelcode"
 
@@ -90,9 +91,6 @@ class KernelPrinter(StrPrinter):
 
     def emptyPrinter(self, expr):
         raise TypeError(f"cannot print {expr!r} as kernel code")
-
-
-assert HalfSin and HalfCos and SqrtPos  # printed through _print_<class name>
 
 
 def angle_names(index):

@@ -225,14 +225,6 @@ class Stiffness:
     terms: dict  # k -> 4x4 nested list of tower elements
     moduli: dict  # k -> SymPy number
 
-    def combined(self, tower):
-        """Sum b_k P_k as tower elements (adjoins the moduli's radicals: slow for deep towers)."""
-        out = [[tower.zero()] * 4 for _ in range(4)]
-        for k, P in self.terms.items():
-            bk = _modulus(self.moduli[k], tower)
-            out = [[out[i][j] + bk * P[i][j] for j in range(4)] for i in range(4)]
-        return out
-
 
 def _modulus(b, tower):
     """A bending modulus (exact SymPy number) as an element of ``tower`` (any backend)."""

@@ -117,12 +117,15 @@ def test_recovery_json_and_fold(capsys, tmp_path):
     code, out, _ = run(capsys, "recovery", EGGBOX, "--levels", "3", "4", "--json", "--fold-dir", str(tmp_path))
     assert code == 0
     data = json.loads(out)
-    rows = data["levels"]["naive"]
-    assert [r["level"] for r in rows] == [3, 4]
+    rows = data["levels"]
+    assert isinstance(rows, list) and [r["level"] for r in rows] == [3, 4]
     for key in ("ell", "max_strain", "max_psi", "max_dist", "E_str", "E_bend", "E_fold"):
-        assert all(key in r for r in rows)
-    assert rows[1]["max_strain"] < rows[0]["max_strain"] and data["E_eff"] > 0
-    assert data["levels"]["corrected"] is None  # not implemented, and said so
+        assert all(key in r and key in r["naive"] for r in rows)
+    assert data["ansatz"] == "corrected" and data["E_eff"] > 0
+    # the corrected construction strains less than the naive one, and both shrink with l
+    assert rows[1]["max_strain"] < rows[0]["max_strain"] and rows[1]["naive"]["max_strain"] < rows[0]["naive"]["max_strain"]
+    assert rows[0]["max_strain"] < rows[0]["naive"]["max_strain"]
+    assert set(data["orders"]) >= {"max_strain", "E_str", "naive"}
     ref = json.loads((tmp_path / "reference_3.fold").read_text())
     dfm = json.loads((tmp_path / "deformed_3.fold").read_text())
     assert len(ref["vertices_coords"]) == len(dfm["vertices_coords"]) == rows[0]["vertices"]

@@ -2,9 +2,12 @@
 
 This module samples a computed 1D soft mode (:mod:`origami_sym.surface`) on the cell
 centres of a pattern of cell size l, builds the cell-based construction of Sec. 4.2
-and evaluates the bar-and-hinge energy. Implemented: the *naive* ansatz
-(omega = xi = d = 0 in eq:cellwise1-3). The corrected ansatz needs the auxiliary
-fields of eq:theAuxPDE0 / eq:dSolve, which are not solved yet (see README status).
+and evaluates the bar-and-hinge energy, for two ansatzes:
+
+* ``"corrected"``: the construction of the paper, with the auxiliary fields omega, xi,
+  d = R_eff delta solving eq:theAuxPDE0 / eq:dSolve (:mod:`origami_sym.barhinge.auxiliary`);
+  the gaps of eq:theGapsDef are O(l^3) and the panel strains O(l^2);
+* ``"naive"``: omega = xi = d = 0, for comparison (gaps O(l^2), strains O(l)).
 """
 
 from __future__ import annotations
@@ -34,10 +37,15 @@ def pattern_in_domain(mode, ell):
     return Pattern(float(ell), M, N, t_r), origin
 
 
-def cell_fields(mode, pattern, origin, naive=True):
-    """The fields of eq:cellwise1-3 at the cell centres (eq:theKappaFields for kappa)."""
-    if not naive:
-        raise NotImplementedError("the corrected ansatz needs the auxiliary fields of eq:theAuxPDE0")
+ANSATZES = ("corrected", "naive")
+
+
+def cell_fields(mode, pattern, origin, ansatz="corrected", auxiliary=None):
+    """The fields of eq:cellwise1-3 at the cell centres (eq:theKappaFields for kappa).
+    ``auxiliary``: the solver of eq:theAuxPDE0 (default :class:`Auxiliary1D` of the mode), any
+    object whose ``fields_at(x)`` gives delta, omega, xi at in-plane points, d = R_eff delta."""
+    if ansatz not in ANSATZES:
+        raise ValueError(f"ansatz must be one of {ANSATZES}, got {ansatz!r}")
     U0 = mode.coeffs.U0
     m, n = np.meshgrid(np.arange(pattern.M), np.arange(pattern.N), indexing="ij")
     xbar = origin + pattern.ell * (m[..., None] * U0[:, 0] + n[..., None] * U0[:, 1])
@@ -47,7 +55,20 @@ def cell_fields(mode, pattern, origin, naive=True):
     z = np.concatenate([f.omega_u0, f.dtheta_u0[..., None], f.omega_v0, f.dtheta_v0[..., None]], axis=-1)
     kappa = np.einsum("...ij,...j->...i", c.B, z)
     R, y = _line_fields(mode).at(xbar)
-    return CellFields(theta=f.theta, R=R, y=y, kappa=kappa), xbar
+    fields = CellFields(theta=f.theta, R=R, y=y, kappa=kappa)
+    if ansatz == "corrected":
+        delta, fields.omega, fields.xi = (auxiliary or _auxiliary(mode)).fields_at(xbar)
+        fields.d = np.einsum("...ij,...j->...i", R, delta)
+    return fields, xbar
+
+
+def _auxiliary(mode):
+    from origami_sym.barhinge.auxiliary import Auxiliary1D
+
+    cached = mode.__dict__.get("_auxiliary")
+    if cached is None:
+        cached = mode.__dict__["_auxiliary"] = Auxiliary1D(mode)
+    return cached
 
 
 def _line_fields(mode):
@@ -59,13 +80,15 @@ def _line_fields(mode):
     return cached
 
 
-def recover(mode, ell, model=None, naive=True):
-    """One level of the convergence study: the deformed pattern, its energies and error measures."""
+def recover(mode, ell, model=None, ansatz="corrected", keep=False, auxiliary=None):
+    """One level of the convergence study: the deformed pattern's energies and error measures
+    (eq:MainEsts). ``keep=True`` also returns the pattern and the reference and deformed
+    vertices (in-plane origin applied) under ``"arrays"``."""
     from origami_sym.kinematics.numeric import NumericMechanism
 
     pattern, origin = pattern_in_domain(mode, ell)
-    fields, _ = cell_fields(mode, pattern, origin, naive=naive)
-    fields.check()
+    fields, _ = cell_fields(mode, pattern, origin, ansatz=ansatz, auxiliary=auxiliary)
+    fields.check(mode.coeffs.interval)
     mech = NumericMechanism(mode.design)
     pts = cellwise_points(pattern, mech, fields)
     y = assemble(pattern, pts)
@@ -75,12 +98,16 @@ def recover(mode, ell, model=None, naive=True):
     _, y_eff = _line_fields(mode).at(xhat)
     dist = np.linalg.norm(y - y_eff, axis=-1)
     g = gaps(pattern, pts)
-    return {
+    row = {
         "ell": ell, "cells": [pattern.M, pattern.N], "vertices": int(np.prod(pattern.shape)),
         "max_strain": float(np.max(np.abs(out["strain"]))), "max_psi": float(np.max(np.abs(out["psi"]))),
         "max_dist": float(np.max(dist)), "max_gap": float(max(np.max(np.abs(v)) for v in g.values())),
         "E_str": out["E_str"], "E_bend": out["E_bend"], "E_fold": out["E_fold"],
     }
+    if keep:
+        x[..., :2] += origin
+        row["arrays"] = {"pattern": pattern, "x": x, "y": y}
+    return row
 
 
 def fitted_order(ells, values):

@@ -1,0 +1,130 @@
+"""The convergence study of Theorem 2.1 (MainTheorem): one soft mode, several cell sizes l,
+both ansatzes, fitted orders, and the Markdown table / JSON / log-log plot / FOLD files.
+
+Result layout (also the ``--json`` output of ``origami-sym recovery``): ``levels`` is a list
+with one entry per l; the Theorem 2.1 quantities of the paper's (corrected) construction are
+at the top level of each entry and those of the naive ansatz under ``"naive"``; ``orders``
+likewise holds the least-squares slopes of log(value) against log(l) over all levels.
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+from origami_sym.barhinge.recovery import fitted_order, recover
+
+KEYS = ("max_strain", "max_psi", "max_dist", "max_gap", "E_str", "E_bend", "E_fold")
+#: what Theorem 2.1 (and Lemmas 4.2-4.4 for the gaps) predicts, as functions of the model
+EXPECTED = {
+    "corrected": lambda m: {"max_strain": 2, "max_psi": 1, "max_dist": 1, "max_gap": 3,
+                            "E_str": 4 + m.alpha_s, "E_fold": f"<= C l^{m.alpha_f:g}"},
+    "naive": lambda m: {"max_strain": 1, "max_psi": 1, "max_dist": 1, "max_gap": 2,
+                        "E_str": 2 + m.alpha_s, "E_fold": f"<= C l^{m.alpha_f:g}"},
+}
+
+
+def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold_dir=None):
+    """Run :func:`recover` for l = 2^-k, k in ``levels``; returns the result dictionary."""
+    E_eff, quad = mode.energy()
+    rows = []
+    for k in levels:
+        entry = {"level": k, "ell": 2.0 ** -k}
+        for ansatz in ansatzes:
+            r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None)
+            arrays = r.pop("arrays", None)
+            r["abs_E_bend_minus_E_eff"] = abs(r["E_bend"] - E_eff)
+            if ansatz == ansatzes[0]:
+                entry.update(r)
+                entry["ansatz"] = ansatz
+            else:
+                entry[ansatz] = {key: r[key] for key in r if key not in ("ell", "cells", "vertices")}
+            if arrays is not None and ansatz == ansatzes[0]:
+                _write_fold(fold_dir, k, arrays, mode.design.label)
+        rows.append(entry)
+    ells = [r["ell"] for r in rows]
+    orders = {}
+    for ansatz in ansatzes:
+        get = (lambda r, key: r[key]) if ansatz == ansatzes[0] else (lambda r, key, a=ansatz: r[a][key])
+        o = ({key: fitted_order(ells, [get(r, key) for r in rows]) for key in KEYS + ("abs_E_bend_minus_E_eff",)}
+             if len(rows) > 1 else {})
+        if ansatz == ansatzes[0]:
+            orders.update(o)
+        else:
+            orders[ansatz] = o
+    return {"design": mode.design.label, "mode": mode.params.get("kind"), "ansatz": ansatzes[0],
+            "ansatzes": list(ansatzes), "levels": rows, "E_eff": E_eff, "E_eff_quadrature_error": quad,
+            "orders": orders, "expected_orders": {a: EXPECTED[a](model) for a in ansatzes},
+            "model": {"alpha_s": model.alpha_s, "alpha_b": model.alpha_b, "alpha_f": model.alpha_f}}
+
+
+def _write_fold(directory, k, arrays, label):
+    from origami_sym.barhinge.fold import write_fold
+
+    d = pathlib.Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    pattern = arrays["pattern"]
+    write_fold(d / f"reference_{k}.fold", pattern, arrays["x"], title=f"{label} reference, l = 2^-{k}")
+    write_fold(d / f"deformed_{k}.fold", pattern, arrays["y"], title=f"{label} deformed, l = 2^-{k}")
+
+
+def _series(result, ansatz):
+    """The per-level dictionaries of one ansatz."""
+    first = result["ansatzes"][0]
+    return [r if ansatz == first else {**r[ansatz], "ell": r["ell"], "level": r["level"], "vertices": r["vertices"]}
+            for r in result["levels"]]
+
+
+def _orders(result, ansatz):
+    o = result["orders"]
+    return {k: v for k, v in o.items() if k not in result["ansatzes"]} if ansatz == result["ansatzes"][0] \
+        else o.get(ansatz, {})
+
+
+def markdown_table(result):
+    m = result["model"]
+    lines = [f"# Recovery study: {result['design']} {result['mode']} mode",
+             "", f"E_eff (integral of eq:Weff) = {result['E_eff']:.10g}; alpha_s = {m['alpha_s']:g}, "
+             f"alpha_b = {m['alpha_b']:g}, alpha_f = {m['alpha_f']:g}"]
+    for ansatz in result["ansatzes"]:
+        lines += ["", f"## {ansatz} ansatz", "",
+                  "| l | vertices | max strain | max psi | max dist | max gap | E_str | E_bend | E_fold "
+                  "| abs(E_bend - E_eff) |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in _series(result, ansatz):
+            lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['max_strain']:.3e} | {r['max_psi']:.3e} | "
+                         f"{r['max_dist']:.3e} | {r['max_gap']:.3e} | {r['E_str']:.4g} | {r['E_bend']:.8g} | "
+                         f"{r['E_fold']:.4g} | {r['abs_E_bend_minus_E_eff']:.3e} |")
+        o = _orders(result, ansatz)
+        if o:
+            exp = result["expected_orders"][ansatz]
+            lines += ["", "| quantity | fitted order | expected |", "|---|---|---|"]
+            lines += [f"| {k} | {v:.2f} | {exp.get(k, '')} |" for k, v in o.items()]
+    return "\n".join(lines)
+
+
+def write_outputs(out, result):
+    """table.json, table.md and orders.png (log-log, both ansatzes) into directory ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.json").write_text(json.dumps(result, indent=1))
+    (out / "table.md").write_text(markdown_table(result) + "\n")
+    fig, axes = plt.subplots(1, len(result["ansatzes"]), figsize=(5.5 * len(result["ansatzes"]), 4.5),
+                             sharey=True, squeeze=False)
+    for ax, ansatz in zip(axes[0], result["ansatzes"]):
+        rows = _series(result, ansatz)
+        ells = [r["ell"] for r in rows]
+        for key in ("max_strain", "max_psi", "max_dist", "max_gap", "abs_E_bend_minus_E_eff"):
+            ax.loglog(ells, [r[key] for r in rows], "o-", label=key)
+        ax.set_xlabel("cell size l")
+        ax.set_title(f"{result['design']} {result['mode']}: {ansatz} ansatz")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0][0].set_ylabel("value")
+    fig.tight_layout()
+    fig.savefig(out / "orders.png", dpi=120)
+    plt.close(fig)

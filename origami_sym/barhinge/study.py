@@ -38,7 +38,7 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
                 entry.update(r)
                 entry["ansatz"] = ansatz
             else:
-                entry[ansatz] = {key: r[key] for key in r if key not in ("ell", "cells", "vertices")}
+                entry[ansatz] = {key: r[key] for key in r if key not in ("cells", "vertices")}
             if arrays is not None and ansatz == ansatzes[0]:
                 _write_fold(fold_dir, k, arrays, mode.design.label)
         rows.append(entry)

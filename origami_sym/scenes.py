@@ -3,7 +3,9 @@
 A scene models only what it needs. The default scene is the paper's two
 examples (Sec. 5.3): the Miura and Eggbox of eq:ExamplesBravParam, their
 mechanism interval with the reason each end ends it, and the lattice lengths
-and Poisson ratio along the mechanism checked against the paper's closed forms.
+and Poisson ratio along the mechanism checked against the paper's closed forms,
+the six soft modes of Fig. 9, and a small Theorem 2.1 study (the recovery sequence of
+Sec. 4.2 for the Miura and Eggbox bend modes at l = 2^-3 .. 2^-5).
 """
 
 from __future__ import annotations
@@ -80,6 +82,34 @@ def fig9_modes(n=41):
     return ok
 
 
+def recovery_study(levels=(3, 4, 5)):
+    """Theorem 2.1 on the bend modes: fitted orders of the corrected and naive constructions
+    against the predicted ones, and E_bend -> E_eff (Richardson extrapolation of the last two)."""
+    from origami_sym.barhinge.energy import BarHingeModel
+    from origami_sym.barhinge.study import convergence_study
+    from origami_sym.surface.output import compute_mode
+
+    print(f"\n== Theorem 2.1 (recovery sequence of Sec. 4.2), bend modes, l = 2^-{levels[0]} .. 2^-{levels[-1]}")
+    print("   mode          ansatz     strain  gap    psi    dist   E_str  (predicted: strain, gap, E_str)   "
+          "E_bend extrapolated / E_eff")
+    ok = True
+    for design in (miura(), eggbox()):
+        mode = compute_mode(design, "bend", n=(21, 21))
+        model = BarHingeModel()
+        res = convergence_study(mode, list(levels), model)
+        rows = res["levels"]
+        ratio = (2 * rows[-1]["E_bend"] - rows[-2]["E_bend"]) / res["E_eff"]
+        for ansatz in res["ansatzes"]:
+            o = res["orders"] if ansatz == "corrected" else res["orders"][ansatz]
+            e = res["expected_orders"][ansatz]
+            print(f"   {design.label + ' bend':<13} {ansatz:<10} {o['max_strain']:.2f}    {o['max_gap']:.2f}   "
+                  f"{o['max_psi']:.2f}   {o['max_dist']:.2f}   {o['E_str']:+.2f}  ({e['max_strain']}, {e['max_gap']}, "
+                  f"{e['E_str']:+g})" + (f"                  {ratio:.5f}" if ansatz == "corrected" else ""))
+            ok &= abs(o["max_strain"] - e["max_strain"]) < 0.3 and abs(o["max_gap"] - e["max_gap"]) < 0.3
+        ok &= abs(ratio - 1) < 5e-3
+    return ok
+
+
 def default_scene() -> int:
     print("origami-sym default scene: the paper's Miura and Eggbox (Sec. 5.3, eq:ExamplesBravParam)\n")
     errors = [
@@ -88,9 +118,11 @@ def default_scene() -> int:
     ]
     ok = max(errors) < 1e-10
     modes_ok = fig9_modes()
+    theorem_ok = recovery_study()
     print("\nresult:", "agrees with the paper" if ok else "DISAGREES with the paper",
-          "| Fig. 9 modes:", "all checks pass" if modes_ok else "SOME CHECKS FAIL")
-    return 0 if ok and modes_ok else 1
+          "| Fig. 9 modes:", "all checks pass" if modes_ok else "SOME CHECKS FAIL",
+          "| Theorem 2.1:", "orders as predicted" if theorem_ok else "ORDERS OFF")
+    return 0 if ok and modes_ok and theorem_ok else 1
 
 
 SCENES = {"default": default_scene}

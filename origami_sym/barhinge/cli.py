@@ -19,6 +19,9 @@ def add_recovery_parser(subparsers):
     p.add_argument("--levels", type=int, nargs="+", default=[3, 4, 5, 6], metavar="K", help="l = 2^-K")
     p.add_argument("--ansatz", choices=("both", "corrected", "naive"), default="both",
                    help="corrected: with omega, xi, d of eq:theAuxPDE0/eq:dSolve; naive: omega = xi = d = 0")
+    p.add_argument("--auxiliary", choices=("1d", "grid"), default="1d",
+                   help="solver of eq:theAuxPDE0: the 1D ODE along s (default) or the 2D Chebyshev grid solver")
+    p.add_argument("--grid-n", type=int, default=17, metavar="N", help="grid solver: N x N Chebyshev points")
     p.add_argument("--alpha-s", type=float, default=-3.0, help="stretching exponent, in (-4, -2)")
     p.add_argument("--alpha-f", type=float, default=1.0, help="fold exponent, > 0")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -47,7 +50,13 @@ def cmd_recovery(args):
                           bending_hessians=np.stack([np.array(H.tolist(), dtype=float) for H in hessians(hess)]))
     mode = compute_mode(design, args.kind, n=(21, 21), hessians=hess)
     ansatzes = ("corrected", "naive") if args.ansatz == "both" else (args.ansatz,)
-    result = convergence_study(mode, args.levels, model, ansatzes=ansatzes, fold_dir=args.fold_dir)
+    auxiliary = None
+    if args.auxiliary == "grid" and "corrected" in ansatzes:
+        from origami_sym.barhinge.auxiliary_grid import AuxiliaryGrid
+
+        auxiliary = AuxiliaryGrid.from_mode(mode, n=(args.grid_n, args.grid_n))
+    result = convergence_study(mode, args.levels, model, ansatzes=ansatzes, fold_dir=args.fold_dir,
+                               auxiliary=auxiliary)
     if args.out:
         write_outputs(args.out, result)
     print(json.dumps(result, indent=1) if args.json else markdown_table(result))

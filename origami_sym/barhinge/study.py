@@ -24,14 +24,15 @@ EXPECTED = {
 }
 
 
-def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold_dir=None):
-    """Run :func:`recover` for l = 2^-k, k in ``levels``; returns the result dictionary."""
+def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold_dir=None, auxiliary=None):
+    """Run :func:`recover` for l = 2^-k, k in ``levels``; returns the result dictionary.
+    ``auxiliary``: the solver of eq:theAuxPDE0 for the corrected ansatz (default: the 1D ODE)."""
     E_eff, quad = mode.energy()
     rows = []
     for k in levels:
         entry = {"level": k, "ell": 2.0 ** -k}
         for ansatz in ansatzes:
-            r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None)
+            r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None, auxiliary=auxiliary)
             arrays = r.pop("arrays", None)
             r["abs_E_bend_minus_E_eff"] = abs(r["E_bend"] - E_eff)
             if ansatz == ansatzes[0]:
@@ -52,7 +53,9 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
             orders.update(o)
         else:
             orders[ansatz] = o
+    aux_name = "none" if "corrected" not in ansatzes else type(auxiliary).__name__ if auxiliary else "Auxiliary1D"
     return {"design": mode.design.label, "mode": mode.params.get("kind"), "ansatz": ansatzes[0],
+            "auxiliary_solver": aux_name,
             "ansatzes": list(ansatzes), "levels": rows, "E_eff": E_eff, "E_eff_quadrature_error": quad,
             "orders": orders, "expected_orders": {a: EXPECTED[a](model) for a in ansatzes},
             "model": {"alpha_s": model.alpha_s, "alpha_b": model.alpha_b, "alpha_f": model.alpha_f}}

@@ -34,3 +34,8 @@ class ParseError(OrigamiSymError, ValueError):
 
 class IntervalError(OrigamiSymError, ValueError):
     """A value of theta lies outside the mechanism interval (theta-, theta+)."""
+
+
+class BarHingeError(OrigamiSymError, ValueError):
+    """Bad input to the bar-and-hinge model or the recovery construction (cell size, fields,
+    exponents, vertex arrays); the message names the quantity and its value."""

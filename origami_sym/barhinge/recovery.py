@@ -17,6 +17,7 @@ import numpy as np
 from origami_sym.barhinge.construct import CellFields, assemble, cellwise_points, gaps
 from origami_sym.barhinge.energy import BarHingeModel, energies
 from origami_sym.barhinge.pattern import Pattern
+from origami_sym.errors import BarHingeError
 
 
 def pattern_in_domain(mode, ell):
@@ -29,7 +30,7 @@ def pattern_in_domain(mode, ell):
     L1, L2 = abs(lam[0, 0]) + abs(lam[0, 1]), abs(lam[1, 0]) + abs(lam[1, 1])
     M, N = int(np.floor(L1 / ell)) - 1, int(np.floor(L2 / ell)) - 1
     if M < 2 or N < 2:
-        raise ValueError(f"cell size l = {ell} is too large for the domain (fits {M + 1} x {N + 1} cells; "
+        raise BarHingeError(f"cell size l = {ell} is too large for the domain (fits {M + 1} x {N + 1} cells; "
                          "need at least 3 x 3)")
     corner = dom.center - 0.5 * (U0 @ np.array([L1, L2]))
     origin = corner + ell * U0 @ np.array([1.0, 1.0])
@@ -45,7 +46,7 @@ def cell_fields(mode, pattern, origin, ansatz="corrected", auxiliary=None):
     ``auxiliary``: the solver of eq:theAuxPDE0 (default :class:`Auxiliary1D` of the mode), any
     object whose ``fields_at(x)`` gives delta, omega, xi at in-plane points, d = R_eff delta."""
     if ansatz not in ANSATZES:
-        raise ValueError(f"ansatz must be one of {ANSATZES}, got {ansatz!r}")
+        raise BarHingeError(f"ansatz must be one of {ANSATZES}, got {ansatz!r}")
     U0 = mode.coeffs.U0
     m, n = np.meshgrid(np.arange(pattern.M), np.arange(pattern.N), indexing="ij")
     xbar = origin + pattern.ell * (m[..., None] * U0[:, 0] + n[..., None] * U0[:, 1])

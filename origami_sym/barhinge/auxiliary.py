@@ -142,8 +142,13 @@ class Auxiliary1D:
         return delta, omega, xi
 
     def fields_at(self, x):
-        """delta, omega, xi at in-plane points x (..., 2) (the interface the construction uses)."""
-        return self.at(np.asarray(x, dtype=float) @ self.s_tilde)
+        """delta, omega, xi at in-plane points x (..., 2) (the interface the construction uses),
+        evaluated once per distinct s; omega and xi are read-only broadcast views."""
+        from origami_sym.surface.fields1d import Lines
+
+        lines = Lines(np.asarray(x, dtype=float) @ self.s_tilde)
+        delta, omega, xi = self.at(lines.values)
+        return lines.spread(delta), lines.spread(omega, copy=False), lines.spread(xi, copy=False)
 
     def residuals(self, s, h=1e-4):
         """Max-norm residuals of the two local-frame equations at s, with d delta/ds by a

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 VARIANT = np.array([[0, 3], [1, 2]])  # VARIANT[i % 2, j % 2] = panel index k - 1 of P_k
+_BLOCK = 1 << 15  # vertices per block: the temporaries stay in the CPU caches
 
 
 @dataclass(frozen=True)
@@ -47,17 +48,46 @@ class Pattern:
         return VARIANT[i % 2, j % 2]
 
     def cell_vertices(self, t, lattice_u, lattice_v):
-        """Vertex positions for creases t (..., 4, 3) and lattice vectors (..., 3), tiled."""
-        i, j = self.indices()
-        m, a = np.divmod(i, 2)
-        n, b = np.divmod(j, 2)
+        """Vertex positions for creases t (4, 3) and lattice vectors (3,), tiled."""
+        out = np.empty(self.shape + (3,))
+        step = max(1, _BLOCK // self.shape[1])
+        for r0 in range(0, self.shape[0], step):
+            r1 = min(self.shape[0], r0 + step)
+            self._vertex_rows(t, lattice_u, lattice_v, r0, r1, out[r0:r1])
+        return out
+
+    def _vertex_rows(self, t, lattice_u, lattice_v, r0, r1, out):
+        """Rows r0:r1 (array index, vertex i = r - 1) of :meth:`cell_vertices` into ``out``."""
+        t = np.asarray(t, dtype=float)
         offsets = np.stack([np.zeros(3), t[0], t[1], t[0] + t[1]])  # index a + 2 b
-        return self.ell * (m[..., None] * lattice_u + n[..., None] * lattice_v + offsets[a + 2 * b])
+        i, j = np.arange(r0 - 1, r1 - 1), np.arange(-1, 2 * self.N)
+        m = np.divmod(i, 2)[0].astype(float)[:, None]
+        n, b = np.divmod(j, 2)
+        # a row (cols, 3) is handled as one flat run: m u tiled along it, n v and the offsets
+        # offsets[a + 2 b] (a = (r - 1) % 2 for row r) as flat per-row patterns, all summed in the
+        # order (m u + n v) + offset of the per-vertex formula
+        U = np.tile(np.asarray(lattice_u, dtype=float), len(j))
+        NV = (n[:, None] * np.asarray(lattice_v, dtype=float)).reshape(-1)
+        flat = out.reshape(len(i), 3 * len(j))
+        for a in (0, 1):
+            ra = slice((a + 1 - r0) % 2, None, 2)
+            rows = flat[ra]
+            np.multiply(m[ra], U, out=rows)
+            rows += NV
+            rows += offsets[a + 2 * b].reshape(-1)
+        flat *= self.ell
+        return out
 
     def reference(self):
         u0 = self.t_r[0] - self.t_r[2]
         v0 = self.t_r[1] - self.t_r[3]
         return self.cell_vertices(self.t_r, u0, v0)
+
+    def reference_rows(self, r0, r1):
+        """Rows r0:r1 of :meth:`reference`, bit for bit (for block-wise use without the whole array)."""
+        u0 = self.t_r[0] - self.t_r[2]
+        v0 = self.t_r[1] - self.t_r[3]
+        return self._vertex_rows(self.t_r, u0, v0, r0, r1, np.empty((r1 - r0, self.shape[1], 3)))
 
     def panel_areas(self):
         """Reference panel areas A_ij = l^2 |t_k x t_{k+1}| per panel, shape (2M, 2N)."""

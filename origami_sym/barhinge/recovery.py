@@ -14,10 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from origami_sym.barhinge.construct import CellFields, assemble, cellwise_points, gaps
+from origami_sym.barhinge.construct import CellFields, build
 from origami_sym.barhinge.energy import BarHingeModel, energies
 from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import BarHingeError
+from origami_sym.surface.fields1d import Lines
 
 
 def pattern_in_domain(mode, ell):
@@ -50,13 +51,13 @@ def cell_fields(mode, pattern, origin, ansatz="corrected", auxiliary=None):
     U0 = mode.coeffs.U0
     m, n = np.meshgrid(np.arange(pattern.M), np.arange(pattern.N), indexing="ij")
     xbar = origin + pattern.ell * (m[..., None] * U0[:, 0] + n[..., None] * U0[:, 1])
-    s = xbar @ np.asarray(mode.params["direction"])
-    f = mode.profile.fields(s)
-    c = f.c
+    # the profile depends on s only: evaluate it once per distinct s and broadcast
+    lines = Lines(xbar @ np.asarray(mode.params["direction"]))
+    f = mode.profile.fields(lines.values)
     z = np.concatenate([f.omega_u0, f.dtheta_u0[..., None], f.omega_v0, f.dtheta_v0[..., None]], axis=-1)
-    kappa = np.einsum("...ij,...j->...i", c.B, z)
+    kappa = np.einsum("...ij,...j->...i", f.c.B, z)
     R, y = _line_fields(mode).at(xbar)
-    fields = CellFields(theta=f.theta, R=R, y=y, kappa=kappa)
+    fields = CellFields(theta=lines.spread(f.theta, copy=False), R=R, y=y, kappa=lines.spread(kappa, copy=False))
     if ansatz == "corrected":
         delta, fields.omega, fields.xi = (auxiliary or _auxiliary(mode)).fields_at(xbar)
         fields.d = np.einsum("...ij,...j->...i", R, delta)
@@ -90,25 +91,32 @@ def recover(mode, ell, model=None, ansatz="corrected", keep=False, auxiliary=Non
     pattern, origin = pattern_in_domain(mode, ell)
     fields, _ = cell_fields(mode, pattern, origin, ansatz=ansatz, auxiliary=auxiliary)
     fields.check(mode.coeffs.interval)
-    mech = NumericMechanism(mode.design)
-    pts = cellwise_points(pattern, mech, fields)
-    y = assemble(pattern, pts)
-    out = energies(pattern, y, model or BarHingeModel())
-    x = pattern.reference()
-    xhat = origin + x[..., :2]
-    _, y_eff = _line_fields(mode).at(xhat)
-    dist = np.linalg.norm(y - y_eff, axis=-1)
-    g = gaps(pattern, pts)
+    y, max_gap = build(pattern, NumericMechanism(mode.design), fields)
+    del fields  # the largest temporaries; the energies need the memory
+    out = energies(pattern, y, model or BarHingeModel(), arrays=False)
     row = {
         "ell": ell, "cells": [pattern.M, pattern.N], "vertices": int(np.prod(pattern.shape)),
-        "max_strain": float(np.max(np.abs(out["strain"]))), "max_psi": float(np.max(np.abs(out["psi"]))),
-        "max_dist": float(np.max(dist)), "max_gap": float(max(np.max(np.abs(v)) for v in g.values())),
+        "max_strain": out["max_abs_strain"], "max_psi": out["max_abs_psi"],
+        "max_dist": _max_dist(mode, pattern, origin, y), "max_gap": max_gap,
         "E_str": out["E_str"], "E_bend": out["E_bend"], "E_fold": out["E_fold"],
     }
     if keep:
+        x = pattern.reference()
         x[..., :2] += origin
         row["arrays"] = {"pattern": pattern, "x": x, "y": y}
     return row
+
+
+def _max_dist(mode, pattern, origin, y):
+    """max |y - y_eff(x^)| over the vertices (eq:MainEsts), in blocks of ~2M vertices."""
+    lf = _line_fields(mode)
+    step = max(1, (1 << 21) // pattern.shape[1])
+    best = 0.0
+    for r0 in range(0, pattern.shape[0], step):
+        r1 = min(pattern.shape[0], r0 + step)
+        y_eff = lf.y_at(origin + pattern.reference_rows(r0, r1)[..., :2])
+        best = max(best, float(np.max(np.linalg.norm(y[r0:r1] - y_eff, axis=-1))))
+    return best
 
 
 def fitted_order(ells, values):

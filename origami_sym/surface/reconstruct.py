@@ -116,13 +116,18 @@ class ChebProfile:
     def _to_x(self, s):
         return (2 * np.asarray(s, dtype=float) - (self.lo + self.hi)) / (self.hi - self.lo)
 
-    def __call__(self, s, raw=False, derivative=False):
+    def __call__(self, s, raw=False, derivative=False, channels=None):
+        """The channels (default: all of CHANNELS, in that order) at s; ``raw``: one array."""
         s = np.asarray(s, dtype=float)
         c = self.dcoef if derivative else self.coef
+        names = CHANNELS if channels is None else tuple(channels)
+        if channels is not None:  # a Clenshaw pass costs the same per column: skip the unused ones
+            c = c[:, np.concatenate([np.arange(self.slices[k].start, self.slices[k].stop) for k in names])]
         out = np.moveaxis(npcheb.chebval(self._to_x(s), c, tensor=True), 0, -1)  # s.shape + (C,)
         if raw:
             return out
-        return {k: (out[..., sl][..., 0] if _SIZES[k] == 1 else out[..., sl]) for k, sl in self.slices.items()}
+        off = np.cumsum([0] + [_SIZES[k] for k in names])
+        return {k: (out[..., off[i]] if _SIZES[k] == 1 else out[..., off[i]:off[i + 1]]) for i, k in enumerate(names)}
 
 
 # -- quaternions ---------------------------------------------------------------------------------

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from origami_sym.errors import BarHingeError
+
 from origami_sym.surface.fields1d import Lines, block, periodic
 
 BLOCK = 1 << 14  # cells per block: the per-cell temporaries stay in the CPU caches
@@ -44,12 +46,12 @@ class CellFields:
         for name in ("theta", "R", "y", "kappa", "omega", "xi", "d"):
             value = getattr(self, name)
             if value is not None and not np.all(np.isfinite(value)):
-                raise ValueError(f"field {name} has non-finite values")
+                raise BarHingeError(f"field {name} has non-finite values")
         if mech_interval is not None:
             lo, hi = (float(v) for v in mech_interval)
             bad = (self.theta <= lo) | (self.theta >= hi)
             if bad.any():
-                raise ValueError(f"theta field leaves the mechanism interval ({lo:.6g}, {hi:.6g}) "
+                raise BarHingeError(f"theta field leaves the mechanism interval ({lo:.6g}, {hi:.6g}) "
                                  f"at {int(bad.sum())} cells (e.g. theta = {self.theta[bad].flat[0]:.6g})")
 
 

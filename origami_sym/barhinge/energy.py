@@ -29,6 +29,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from origami_sym.errors import BarHingeError
+
 from origami_sym.barhinge.pattern import VARIANT
 
 BLOCK = 1 << 14  # panels per block (measured best; larger blocks spill the L2 cache)
@@ -251,9 +253,9 @@ class BarHingeModel:
 
     def __post_init__(self):
         if not -4 < self.alpha_s < -2:
-            raise ValueError(f"alpha_s must lie in (-4, -2) (eq:alphaAssumptions), got {self.alpha_s}")
+            raise BarHingeError(f"alpha_s must lie in (-4, -2) (eq:alphaAssumptions), got {self.alpha_s}")
         if self.alpha_f <= 0:
-            raise ValueError(f"alpha_f must be > 0 (eq:alphaAssumptions), got {self.alpha_f}")
+            raise BarHingeError(f"alpha_f must be > 0 (eq:alphaAssumptions), got {self.alpha_f}")
         self.phi_str = self.phi_str or quadratic(np.eye(4))
         self.phi_bend = self.phi_bend or quadratic(self.bending_hessians)
         self.phi_fold = self.phi_fold or quadratic(np.eye(2))
@@ -263,9 +265,9 @@ def energies(pattern, y, model: BarHingeModel, arrays=True):
     """E_str, E_bend, E_fold of eq:TotalBarHingeEnergy, max_abs_strain, max_abs_psi and (unless
     ``arrays=False``, which saves 10 numbers per panel of memory) the strain/angle fields."""
     if not np.all(np.isfinite(y)):
-        raise ValueError("deformed vertex positions contain non-finite values")
+        raise BarHingeError("deformed vertex positions contain non-finite values")
     if y.shape != pattern.shape + (3,):
-        raise ValueError(f"deformed vertices have shape {y.shape}, the pattern needs {pattern.shape + (3,)}")
+        raise BarHingeError(f"deformed vertices have shape {y.shape}, the pattern needs {pattern.shape + (3,)}")
     ell = pattern.ell
     t = pattern.t_r
     areas = ell**2 * np.array([np.linalg.norm(np.cross(t[k], t[(k + 1) % 4])) for k in range(4)])

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from origami_sym.errors import BarHingeError
+
 VARIANT = np.array([[0, 3], [1, 2]])  # VARIANT[i % 2, j % 2] = panel index k - 1 of P_k
 _BLOCK = 1 << 15  # vertices per block: the temporaries stay in the CPU caches
 
@@ -99,9 +101,9 @@ class Pattern:
 def pattern_for(design, ell, M, N):
     """The reference pattern of ``design`` with M x N cells of size ``ell``."""
     if not (np.isfinite(ell) and ell > 0):
-        raise ValueError(f"cell size l must be a positive number, got {ell}")
+        raise BarHingeError(f"cell size l must be a positive number, got {ell}")
     if M < 1 or N < 1:
-        raise ValueError(f"the pattern needs at least one cell in each direction, got M={M}, N={N}")
+        raise BarHingeError(f"the pattern needs at least one cell in each direction, got M={M}, N={N}")
     return Pattern(float(ell), int(M), int(N), np.array(design.floats, dtype=float))
 
 

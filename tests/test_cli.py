@@ -129,3 +129,10 @@ def test_recovery_json_and_fold(capsys, tmp_path):
     ref = json.loads((tmp_path / "reference_3.fold").read_text())
     dfm = json.loads((tmp_path / "deformed_3.fold").read_text())
     assert len(ref["vertices_coords"]) == len(dfm["vertices_coords"]) == rows[0]["vertices"]
+
+
+def test_recovery_bad_input_is_named(capsys):
+    code, _, err = run(capsys, "recovery", EGGBOX, "--levels", "3", "--alpha-s", "-1")
+    assert code == 2 and "alpha_s must lie in (-4, -2)" in err and "Traceback" not in err
+    code, _, err = run(capsys, "recovery", EGGBOX, "--levels", "-3")
+    assert code == 2 and "too large for the domain" in err

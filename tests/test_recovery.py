@@ -120,3 +120,26 @@ def test_energy_scaling_for_a_second_alpha(paper_eggbox):
     scaled = [r["E_fold"] / r["ell"] ** 0.5 for r in res["levels"]]
     assert max(scaled) < 1.5 * min(scaled)
     assert 0.35 < res["orders"]["E_fold"] < 0.65
+
+
+def test_bending_energy_on_the_covered_cells(study, generic):
+    """E_bend(l) against E_eff integrated over the parallelogram the cells tile
+    (recovery.covered_domain): the remaining difference is the interior O(l) error, regular in
+    l (last-pair slope near 1) and far below the margin-dominated |E_bend - E_eff|; also for
+    the generic design, whose domain is not a whole number of cells at any l."""
+    from origami_sym.barhinge.recovery import covered_domain, pattern_in_domain
+
+    mode, rows = study
+    rows = rows["corrected"]
+    diff = [abs(r["E_bend"] - r["E_eff_covered"]) for r in rows]
+    assert 0.85 < _order([{"d": d} for d in diff], "d", last=True) < 1.15
+    E_eff, _ = mode.energy()
+    assert all(d < 0.25 * abs(r["E_bend"] - E_eff) for d, r in zip(diff, rows))  # observed 0.05-0.17
+    # the covered domain has the area of the M x N cells
+    pattern, origin = pattern_in_domain(mode, LEVELS[1])
+    cell_area = abs(np.linalg.det(mode.coeffs.U0)) * LEVELS[1] ** 2
+    assert abs(covered_domain(mode, pattern, origin).area - pattern.M * pattern.N * cell_area) < 1e-12
+    gmode = compute_mode(generic, "bend", n=(21, 21))
+    g = [recover(gmode, 2.0**-k) for k in (5, 6, 7)]
+    gd = [abs(r["E_bend"] - r["E_eff_covered"]) for r in g]
+    assert gd[2] < gd[1] < gd[0] and 0.75 < np.log2(gd[1] / gd[2]) < 1.15

@@ -39,6 +39,18 @@ def pattern_in_domain(mode, ell):
     return Pattern(float(ell), M, N, t_r), origin
 
 
+def covered_domain(mode, pattern, origin):
+    """The parallelogram the M x N cells tile (cell (m, n) is x_bar + l [-1/2, 1/2]^2 in lattice
+    coordinates, up to the zigzag of its crease boundary, which has zero net area): the domain
+    on which E_eff is compared with E_bend at fixed l, free of the O(l) margin that
+    :func:`pattern_in_domain` leaves and whose size jumps with floor(L / l)."""
+    from origami_sym.surface.reconstruct import Domain
+
+    U0, ell = mode.coeffs.U0, pattern.ell
+    return Domain(origin - 0.5 * ell * (U0[:, 0] + U0[:, 1]), pattern.M * ell * U0[:, 0], pattern.N * ell * U0[:, 1],
+                  "parallelogram")
+
+
 ANSATZES = ("corrected", "naive")
 
 
@@ -99,6 +111,7 @@ def recover(mode, ell, model=None, ansatz="corrected", keep=False, auxiliary=Non
         "max_strain": out["max_abs_strain"], "max_psi": out["max_abs_psi"],
         "max_dist": _max_dist(mode, pattern, origin, y), "max_gap": max_gap,
         "E_str": out["E_str"], "E_bend": out["E_bend"], "E_fold": out["E_fold"],
+        "E_eff_covered": mode.energy(domain=covered_domain(mode, pattern, origin))[0],
     }
     if keep:
         x = pattern.reference()

@@ -1,6 +1,11 @@
 """The convergence study of Theorem 2.1 (MainTheorem): one soft mode, several cell sizes l,
 both ansatzes, fitted orders, and the Markdown table / JSON / log-log plot / FOLD files.
 
+E_eff is the integral of eq:Weff over the mode's domain (the limit of eq:MainLim);
+``E_eff_covered`` integrates it over the parallelogram the cells actually tile at that l
+(:func:`~origami_sym.barhinge.recovery.covered_domain`), which removes the O(l) boundary
+margin - irregular in l because the cell count is floor(L / l) - from the comparison.
+
 Result layout (also the ``--json`` output of ``origami-sym recovery``): ``levels`` is a list
 with one entry per l; the Theorem 2.1 quantities of the paper's (corrected) construction are
 at the top level of each entry and those of the naive ansatz under ``"naive"``; ``orders``
@@ -35,6 +40,7 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
             r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None, auxiliary=auxiliary)
             arrays = r.pop("arrays", None)
             r["abs_E_bend_minus_E_eff"] = abs(r["E_bend"] - E_eff)
+            r["abs_E_bend_minus_E_eff_covered"] = abs(r["E_bend"] - r["E_eff_covered"])
             if ansatz == ansatzes[0]:
                 entry.update(r)
                 entry["ansatz"] = ansatz
@@ -47,7 +53,7 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
     orders = {}
     for ansatz in ansatzes:
         get = (lambda r, key: r[key]) if ansatz == ansatzes[0] else (lambda r, key, a=ansatz: r[a][key])
-        o = ({key: fitted_order(ells, [get(r, key) for r in rows]) for key in KEYS + ("abs_E_bend_minus_E_eff",)}
+        o = ({key: fitted_order(ells, [get(r, key) for r in rows]) for key in KEYS + ("abs_E_bend_minus_E_eff", "abs_E_bend_minus_E_eff_covered")}
              if len(rows) > 1 else {})
         if ansatz == ansatzes[0]:
             orders.update(o)
@@ -92,11 +98,12 @@ def markdown_table(result):
     for ansatz in result["ansatzes"]:
         lines += ["", f"## {ansatz} ansatz", "",
                   "| l | vertices | max strain | max psi | max dist | max gap | E_str | E_bend | E_fold "
-                  "| abs(E_bend - E_eff) |", "|---|---|---|---|---|---|---|---|---|---|"]
+                  "| abs(E_bend - E_eff) | abs(E_bend - E_eff on the cells) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in _series(result, ansatz):
             lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['max_strain']:.3e} | {r['max_psi']:.3e} | "
                          f"{r['max_dist']:.3e} | {r['max_gap']:.3e} | {r['E_str']:.4g} | {r['E_bend']:.8g} | "
-                         f"{r['E_fold']:.4g} | {r['abs_E_bend_minus_E_eff']:.3e} |")
+                         f"{r['E_fold']:.4g} | {r['abs_E_bend_minus_E_eff']:.3e} | {r['abs_E_bend_minus_E_eff_covered']:.3e} |")
         o = _orders(result, ansatz)
         if o:
             exp = result["expected_orders"][ansatz]
@@ -121,7 +128,8 @@ def write_outputs(out, result):
     for ax, ansatz in zip(axes[0], result["ansatzes"]):
         rows = _series(result, ansatz)
         ells = [r["ell"] for r in rows]
-        for key in ("max_strain", "max_psi", "max_dist", "max_gap", "abs_E_bend_minus_E_eff"):
+        for key in ("max_strain", "max_psi", "max_dist", "max_gap", "abs_E_bend_minus_E_eff",
+                    "abs_E_bend_minus_E_eff_covered"):
             ax.loglog(ells, [r[key] for r in rows], "o-", label=key)
         ax.set_xlabel("cell size l")
         ax.set_title(f"{result['design']} {result['mode']}: {ansatz} ansatz")

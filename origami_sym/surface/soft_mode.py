@@ -226,15 +226,17 @@ class SoftMode:
         return (np.einsum("...i,...ij,...j->...", vu, c.K_u0, vu)
                 + np.einsum("...i,...ij,...j->...", vv, c.K_v0, vv))
 
-    def energy(self, hessians="mode", n=24):
-        """(E, error estimate): Gauss-Legendre n x n and 2n x 2n on the domain; E from 2n."""
+    def energy(self, hessians="mode", n=24, domain=None):
+        """(E, error estimate): Gauss-Legendre n x n and 2n x 2n on the domain (or on a
+        sub-parallelogram ``domain``); E from 2n."""
+        dom = domain or self.domain
         vals = []
         for k in (n, 2 * n):
             z, w = np.polynomial.legendre.leggauss(k)
             z, w = (z + 1) / 2, w / 2
-            X = self.domain.point(*np.meshgrid(z, z, indexing="ij"))
+            X = dom.point(*np.meshgrid(z, z, indexing="ij"))
             W = self.energy_density(X, hessians)
-            vals.append(float(self.domain.area * np.einsum("i,j,ij->", w, w, W)))
+            vals.append(float(dom.area * np.einsum("i,j,ij->", w, w, W)))
         return vals[1], abs(vals[1] - vals[0])
 
 

@@ -133,3 +133,19 @@ def test_lemma_cell1_gap_differences_are_third_order(paper_eggbox):
         diffs.append(max(np.max(np.abs(g[a] - g[b])) for a, b in
                          (("g65", "g31"), ("g78", "g31"), ("g85", "g42"), ("g76", "g42"))))
     assert 2.8 < fitted_order(levels, diffs) < 3.2
+
+
+def test_non_finite_auxiliary_fields_are_named(paper_eggbox):
+    """An auxiliary solver that returns non-finite values is stopped before the construction,
+    with the field named (not a NaN energy)."""
+    from origami_sym.errors import BarHingeError
+
+    mode = compute_mode(paper_eggbox, "bend", n=(21, 21))
+
+    class Broken:
+        def fields_at(self, x):
+            shape = np.asarray(x).shape[:-1]
+            return np.zeros(shape + (3,)), np.full(shape + (3,), np.nan), np.zeros(shape)
+
+    with pytest.raises(BarHingeError, match="field omega has non-finite values"):
+        recover(mode, 2.0**-3, auxiliary=Broken())

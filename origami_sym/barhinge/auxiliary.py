@@ -41,7 +41,11 @@ from origami_sym.errors import OrigamiSymError
 
 
 class AuxiliarySolveError(OrigamiSymError, ValueError):
-    """The auxiliary system eq:theAuxPDE0 cannot be solved for this mode (names the reason)."""
+    """The auxiliary system eq:theAuxPDE0 cannot be solved for this mode (names the reason).
+
+    For a mode the soft-mode solver accepted, c(theta) != 0 on its s-range (its events stop the
+    integration before c = 0), so the 1D system is solvable there; the error arises for
+    coefficients that reach c(theta) = 0 and for a failed ODE integration."""
 
 
 def _dot(a, b):

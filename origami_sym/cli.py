@@ -85,17 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _quantity_help():
-    from origami_sym.kinematics.quantities import QUANTITIES
-    from origami_sym.tensors.graph import NODES
+    from origami_sym.kinematics.quantities import quantity_help
 
-    lines = ["  interval     (theta-, theta+) with closed forms and reasons [Lemma A.1, eq:MVPreserve]"]
-    lines += [f"  {q.name:<12} {q.description} [{q.label}]" for q in QUANTITIES.values()]
-    lines += [f"  {n.name:<12} {n.description} [{n.label}]" for n in NODES.values()
-              if n.name not in QUANTITIES and n.name not in INTERNAL_NODES]
-    return "\n".join(lines)
-
-
-INTERNAL_NODES = ("mechanism", "lattice_dots", "omega_map")
+    return quantity_help()
 
 
 def main(argv=None) -> int:
@@ -179,17 +171,13 @@ def evaluate(design, names, theta, outside="error"):
     interval = mechanism_interval(design)
     mech = NumericMechanism(design, interval=interval)
     state = mech.state(theta, outside=outside)
-    return {name: np.asarray(QUANTITIES[name].get(state), dtype=float) for name in names}, interval
+    return {name: np.asarray(QUANTITIES[name].numeric(state), dtype=float) for name in names}, interval
 
 
 def _check_names(names):
-    from origami_sym.errors import ParseError
-    from origami_sym.kinematics.quantities import QUANTITIES, unknown_quantity_message
-    from origami_sym.tensors.graph import NODES
+    from origami_sym.kinematics.quantities import check_public
 
-    for name in names:
-        if name != "interval" and name not in QUANTITIES and (name not in NODES or name in INTERNAL_NODES):
-            raise ParseError(unknown_quantity_message(name))
+    check_public(names)
 
 
 def _hessian(text):
@@ -218,9 +206,9 @@ def _cmd_eval(args):
     theta = _theta_values(args.theta)
     hessian = _hessian(args.bending_hessian)
     numeric_names = [n for n in names if n != "interval"]
-    kin_names = [n for n in numeric_names if n in QUANTITIES]
+    kin_names = [n for n in numeric_names if QUANTITIES[n].numeric is not None]
     values, interval = evaluate(design, kin_names, theta, outside=args.outside)
-    tensor_names = [n for n in numeric_names if n not in QUANTITIES]
+    tensor_names = [n for n in numeric_names if QUANTITIES[n].numeric is None]
     if tensor_names:
         values.update(_tensor_values(design, tensor_names, theta, hessian, interval, args.outside))
     if args.json:

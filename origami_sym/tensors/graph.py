@@ -13,6 +13,7 @@ from typing import Callable
 
 from origami_sym.algebra.numbers import to_tower
 from origami_sym.kinematics.exact import ExactMechanism, cross, dot, sub
+from origami_sym.kinematics.quantities import QUANTITIES
 from origami_sym.tensors import bending
 
 
@@ -29,9 +30,15 @@ class Node:
 NODES: dict = {}
 
 
-def node(name, label, description, deps=(), shape=()):
+def node(name, deps=()):
+    """Register the compute function of graph node ``name``; what the node is (label,
+    description, shape) comes from the one registry, :data:`origami_sym.kinematics.quantities.QUANTITIES`."""
+    q = QUANTITIES.get(name)
+    if q is None or not q.node:
+        raise RuntimeError(f"graph node {name!r} is not a node of the quantity registry")
+
     def register(fn):
-        NODES[name] = Node(name, label, description, tuple(deps), fn, shape)
+        NODES[name] = Node(name, q.label, q.description, tuple(deps), fn, q.shape)
         return fn
 
     return register
@@ -95,7 +102,7 @@ def _mat_d(m):
 
 
 # kinematics ----------------------------------------------------------------------
-@node("mechanism", "eq:MechConstruct1", "exact mechanism t_i(theta) (Appendix A)")
+@node("mechanism")
 def _mechanism(g):
     if getattr(g, "backend", "exact") == "symbolic":
         from origami_sym.kinematics.symbolic import SymbolicMechanism
@@ -104,21 +111,20 @@ def _mechanism(g):
     return ExactMechanism(g.design)
 
 
-@node("A", "eq:GenPDESurf", "A(theta) = e3.(u x v)", deps=("mechanism",))
+@node("A", deps=("mechanism",))
 def _area(g):
     m = g["mechanism"]
     u, v = m.u, m.v
     return u[0] * v[1] - u[1] * v[0]
 
 
-@node("nu", "eq:PoissonsRatioDesign", "Poisson ratio", deps=("mechanism",))
+@node("nu", deps=("mechanism",))
 def _nu(g):
     return g["mechanism"].poisson_ratio
 
 
 # local bending kinematics -------------------------------------------------------
-@node("B", "eq:theKappas1", "B(theta): (omega_u0, dtheta_u0, omega_v0, dtheta_v0) -> kappa_1..4",
-      deps=("mechanism",), shape=(4, 8))
+@node("B", deps=("mechanism",))
 def _B(g):
     m = g["mechanism"]
     t, dt, T = m.t, m.dt, m.tower
@@ -132,61 +138,60 @@ def _B(g):
 
 
 # surface theory coefficients (eq:omegaParamsSolveAlg, eq:GenPDESurf) -------------
-@node("lattice_dots", "Sec. 5.1", "u.u', u.v', v.v', v.u'", deps=("mechanism",))
+@node("lattice_dots", deps=("mechanism",))
 def _dots(g):
     m = g["mechanism"]
     return {"uu": dot(m.u, m.du), "uv": dot(m.u, m.dv), "vv": dot(m.v, m.dv), "vu": dot(m.v, m.du)}
 
 
-@node("Gamma", "eq:GenPDESurf", "Gamma(theta) (2x2)", deps=("lattice_dots", "A"), shape=(2, 2))
+@node("Gamma", deps=("lattice_dots", "A"))
 def _Gamma(g):
     d, A = g["lattice_dots"], g["A"]
     return [[d["uv"] / A, -d["uu"] / A], [d["vv"] / A, -d["vu"] / A]]
 
 
-@node("Gamma_u0", "eq:omegaParamsSolveAlg", "Gamma_u0(theta) (2)", deps=("Gamma",), shape=(2,))
+@node("Gamma_u0", deps=("Gamma",))
 def _Gamma_u0(g):
     return list(g["Gamma"][0])
 
 
-@node("Gamma_v0", "eq:omegaParamsSolveAlg", "Gamma_v0(theta) (2)", deps=("Gamma",), shape=(2,))
+@node("Gamma_v0", deps=("Gamma",))
 def _Gamma_v0(g):
     return list(g["Gamma"][1])
 
 
-@node("Lambda", "eq:GenPDESurf", "Lambda(theta) (2x2)", deps=("lattice_dots", "A"), shape=(2, 2))
+@node("Lambda", deps=("lattice_dots", "A"))
 def _Lambda(g):
     d, A = g["lattice_dots"], g["A"]
     z = A.tower.zero()
     return [[-A * d["uu"] * d["vv"], z], [z, -A]]
 
 
-@node("M_u0", "eq:GenPDESurf", "M_u0(theta) (2x2)", deps=("mechanism", "lattice_dots"), shape=(2, 2))
+@node("M_u0", deps=("mechanism", "lattice_dots"))
 def _M_u0(g):
     m, d = g["mechanism"], g["lattice_dots"]
     u, v = m.u, m.v
     return [[d["vv"] * u[0], -v[0]], [d["vv"] * u[1], -v[1]]]
 
 
-@node("M_v0", "eq:GenPDESurf", "M_v0(theta) (2x2)", deps=("mechanism", "lattice_dots"), shape=(2, 2))
+@node("M_v0", deps=("mechanism", "lattice_dots"))
 def _M_v0(g):
     m, d = g["mechanism"], g["lattice_dots"]
     u, v = m.u, m.v
     return [[d["uu"] * v[0], u[0]], [d["uu"] * v[1], u[1]]]
 
 
-@node("dM_u0", "eq:GenPDESurf", "M_u0'(theta)", deps=("M_u0",), shape=(2, 2))
+@node("dM_u0", deps=("M_u0",))
 def _dM_u0(g):
     return _mat_d(g["M_u0"])
 
 
-@node("dM_v0", "eq:GenPDESurf", "M_v0'(theta)", deps=("M_v0",), shape=(2, 2))
+@node("dM_v0", deps=("M_v0",))
 def _dM_v0(g):
     return _mat_d(g["M_v0"])
 
 
-@node("M", "eq:GenPDESurf", "M(theta, g) = g1 M[0] + g2 M[1] as printed (linear in g)",
-      deps=("mechanism", "Gamma", "lattice_dots", "dM_u0", "dM_v0"), shape=(2, 2, 2))
+@node("M", deps=("mechanism", "Gamma", "lattice_dots", "dM_u0", "dM_v0"))
 def _M(g):
     m, G, d = g["mechanism"], g["Gamma"], g["lattice_dots"]
     dMu, dMv = g["dM_u0"], g["dM_v0"]
@@ -205,13 +210,13 @@ def _M(g):
 
 
 # stiffness (eq:stiffnessTensor) ---------------------------------------------------
-@node("b_pm", "eq:bijpm", "b_ij^-, b_ij^+ for ij = 12, 23, 34, 41 (exact numbers)", shape=(4, 2))
+@node("b_pm")
 def _b_pm(g):
     vecs = g.design.intrinsic_vectors
     return [list(bending.b_pm(vecs, i, j)) for i, j in bending.PANELS]
 
 
-@node("b", "eq:bendingModuli", "bending moduli b_1..b_4 (corrected, see errata)", shape=(4,))
+@node("b")
 def _b(g):
     return bending.bending_moduli(g.design.intrinsic_vectors, g.hessian_spec)
 
@@ -253,19 +258,17 @@ def _stiffness(g, pairs):
     return Stiffness(terms, {k: g["b"][k - 1] for k in pairs})
 
 
-@node("K_u0", "eq:stiffnessTensor", "K_u0(theta) = b1 P1 + b3 P3 (4x4)", deps=("mechanism", "b"), shape=(4, 4))
+@node("K_u0", deps=("mechanism", "b"))
 def _K_u0(g):
     return _stiffness(g, (1, 3))
 
 
-@node("K_v0", "eq:stiffnessTensor", "K_v0(theta) = b2 P2 + b4 P4 (4x4)", deps=("mechanism", "b"), shape=(4, 4))
+@node("K_v0", deps=("mechanism", "b"))
 def _K_v0(g):
     return _stiffness(g, (2, 4))
 
 
-@node("omega_map", "eq:finalOmegaParam",
-      "L(theta): (II (2x2), grad theta) -> (omega_u0, d_u0 theta, omega_v0, d_v0 theta), 8x6",
-      deps=("mechanism", "Gamma", "A"), shape=(8, 6))
+@node("omega_map", deps=("mechanism", "Gamma", "A"))
 def _omega_map(g):
     m, G, A = g["mechanism"], g["Gamma"], g["A"]
     T = m.tower
@@ -290,9 +293,7 @@ def _omega_map(g):
     return rows
 
 
-@node("KK", "eq:finalEnergyForm",
-      "KK(theta) = sum_k b_k L^T P_k L, a 6x6 form on (II11, II12, II21, II22, dtheta_1, dtheta_2)",
-      deps=("omega_map", "K_u0", "K_v0"), shape=(6, 6))
+@node("KK", deps=("omega_map", "K_u0", "K_v0"))
 def _KK(g):
     L = g["omega_map"]
     T = L[0][0].tower

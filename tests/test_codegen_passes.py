@@ -146,3 +146,14 @@ def test_check_accounts_for_every_file(tmp_path):
 def test_check_without_a_directory_says_so(tmp_path):
     with pytest.raises(FileNotFoundError, match="no generated/ directory"):
         check_directory(tmp_path / "nowhere", _committed)
+
+
+def test_check_ignores_the_recorded_sympy_version_unless_asked(tmp_path):
+    for slug in BUNDLED:
+        text = (GENERATED / f"{slug}.py").read_text(encoding="utf-8")
+        text = text.replace(f"# sympy-version: {sp.__version__}", "# sympy-version: 9.9.9")
+        text = text.replace(f"SYMPY_VERSION = {sp.__version__!r}", "SYMPY_VERSION = '9.9.9'")
+        (tmp_path / f"{slug}.py").write_text(text, encoding="utf-8")
+    assert all(r.ok for r in check_directory(tmp_path, _committed))
+    strict = check_directory(tmp_path, _committed, compare_sympy_version=True)
+    assert [r.status for r in strict] == ["stale"] * 3 and "9.9.9" in strict[0].diff

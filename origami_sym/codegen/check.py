@@ -45,11 +45,12 @@ def _entries(directory):
     return specs, problems
 
 
-def check_directory(directory, regenerate) -> list:
+def check_directory(directory, regenerate, compare_sympy_version=False) -> list:
     """Results for every entry of ``directory`` and every bundled module.
 
     ``regenerate(spec)`` returns the :class:`~origami_sym.codegen.spec.GeneratedModule`
     (injected so that this module needs no SymPy and tests can count regenerations).
+    The SymPy version recorded in a header is compared only with ``compare_sympy_version``.
     """
     from origami_sym.codegen.files import diff
 
@@ -61,7 +62,7 @@ def check_directory(directory, regenerate) -> list:
         specs.setdefault(spec.slug, spec)
     for slug in sorted(specs):
         module = regenerate(specs[slug])
-        d = diff(module, directory)
+        d = diff(module, directory, compare_sympy_version)
         path = directory / module.filename
         results.append(CheckResult(path, "ok" if not d else ("missing" if not path.exists() else "stale"), d))
     return sorted(results, key=lambda r: r.path.name)

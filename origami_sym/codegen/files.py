@@ -5,6 +5,7 @@ from __future__ import annotations
 import difflib
 import os
 import pathlib
+import re
 import tempfile
 
 
@@ -26,16 +27,31 @@ def write(module, directory) -> pathlib.Path:
     return path
 
 
-def diff(module, directory) -> str:
-    """Unified diff from the file on disk to the regenerated text ('' when up to date)."""
+# the lines that record the SymPy version; generated code never imports SymPy, so a module
+# made by another SymPy release is current when everything else agrees
+_SYMPY_VERSION_LINE = re.compile(r"^(# sympy-version: |SYMPY_VERSION = ).*$", re.M)
+
+
+def _without_sympy_version(text):
+    return _SYMPY_VERSION_LINE.sub(r"\1<any>", text)
+
+
+def diff(module, directory, compare_sympy_version=True) -> str:
+    """Unified diff from the file on disk to the regenerated text ('' when up to date).
+
+    ``compare_sympy_version=False`` ignores the two lines that record the SymPy version.
+    """
     path = pathlib.Path(directory) / module.filename
     try:
         old = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         old = None
-    if old == module.source:
+    new = module.source
+    if old is not None and not compare_sympy_version:
+        old, new = _without_sympy_version(old), _without_sympy_version(new)
+    if old == new:
         return ""
     a = [] if old is None else old.splitlines(keepends=True)
-    return "".join(difflib.unified_diff(a, module.source.splitlines(keepends=True),
+    return "".join(difflib.unified_diff(a, new.splitlines(keepends=True),
                                         fromfile=f"{path} (on disk{', missing' if old is None else ''})",
                                         tofile=f"{path} (regenerated)"))

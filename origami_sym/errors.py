@@ -39,3 +39,9 @@ class IntervalError(OrigamiSymError, ValueError):
 class BarHingeError(OrigamiSymError, ValueError):
     """Bad input to the bar-and-hinge model or the recovery construction (cell size, fields,
     exponents, vertex arrays); the message names the quantity and its value."""
+
+
+class FoldError(OrigamiSymError, ValueError):
+    """A FOLD file cannot be read or written: bad JSON types, a topology that is not a
+    parallelogram grid, inconsistent indices, or a file larger than the bound; the message
+    names the property (e.g. ``faces_vertices[12]``) and what is wrong with it."""

@@ -1,0 +1,281 @@
+"""FOLD 1.2 export of patterns: one state per file, the flat crease pattern of developable
+designs, and several states as ``file_frames`` of one file.
+
+Spec choices (docs/fold.md):
+
+* faces are the two triangles of each panel (:mod:`~origami_sym.barhinge.fold_grid`), panel
+  diagonals are flat edges ``"F"`` with ``edges_foldAngle`` 0 (FOLD 1.2); the panel bending
+  across a diagonal is stored in ``edges_origamisym:bendAngle`` (degrees, FOLD sign convention,
+  = -psi_1 of eq:getBendAngles; 0 on the other edges);
+* panel edges are ``"V"`` (angle > 0) or ``"M"`` (< 0) by their signed dihedral angle from
+  flat, ``"U"`` if exactly flat, the outline is ``"B"``;
+* every frame is a manifold, orientable disk without cuts or joins and says so
+  (``frame_attributes``); faces are counterclockwise seen from the side the panel normals
+  n_{i,j,1} point to (+e3 for the paper's designs in their Bravais frame);
+* custom data: ``vertices_origamisym:ij`` (the (i, j) labels of Fig:oridom),
+  ``vertices_origamisym:clamped`` (0/1, optional), ``file_origamisym:pattern`` (l, M, N, t_r:
+  enough to rebuild the reference pattern exactly) and ``file_origamisym:model`` (exponents
+  and Hessians of a quadratic bar-and-hinge model, optional).
+
+Files are written by streaming the arrays in chunks into a temporary file in the target
+directory that replaces the target only when complete (os.replace), with compact separators;
+:func:`fold_document` builds the same content as a dict (``json.dumps(doc, separators=SEP)``
+is byte for byte the file).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import sys
+import tempfile
+
+import numpy as np
+
+from origami_sym import __version__
+from origami_sym.barhinge.fold_grid import BOUNDARY, CREASE, DIAGONAL, edge_angles, grid_topology
+from origami_sym.barhinge.pattern import Pattern
+from origami_sym.errors import FoldError
+
+SEP = (",", ":")
+CHUNK = 1 << 15  # array rows per json.dumps call when streaming
+#: Origami Simulator stores vertex indices in 16-bit index arrays
+ORIGAMI_SIMULATOR_VERTEX_LIMIT = 65536
+ATTRIBUTES = ["manifold", "orientable", "noCuts", "noJoins"]
+DEVELOPABLE_TOLERANCE = 1e-9  # |sum of sector angles - 2 pi| below which a design is developable
+
+
+def _assignments(kinds, angles):
+    out = np.full(len(kinds), "U")
+    out[kinds == BOUNDARY] = "B"
+    out[kinds == DIAGONAL] = "F"
+    crease = kinds == CREASE
+    out[crease & (angles > 0)] = "V"
+    out[crease & (angles < 0)] = "M"
+    return out
+
+
+def _finite_coordinates(y, shape, what):
+    y = np.asarray(y, dtype=float)
+    if y.shape != tuple(shape) + (3,):
+        raise FoldError(f"{what}: vertex positions have shape {y.shape}, the pattern needs {tuple(shape) + (3,)}")
+    if not np.all(np.isfinite(y)):
+        raise FoldError(f"{what}: vertex positions contain non-finite values")
+    return y
+
+
+def _labels(pattern):
+    i, j = pattern.indices()
+    return np.stack([i, j], axis=-1).reshape(-1, 2)
+
+
+def folded_frame(topology, y, title):
+    """Frame properties of a 3D state ``y`` (n1, n2, 3) (arrays stay NumPy)."""
+    angles = edge_angles(topology, y)
+    fold = np.where(topology.kinds == CREASE, angles, 0.0)
+    bend = np.where(topology.kinds == DIAGONAL, angles, 0.0)
+    return {"frame_title": title, "frame_classes": ["foldedForm"], "frame_attributes": ["3D"] + ATTRIBUTES,
+            "vertices_coords": y.reshape(-1, 3),
+            "edges_assignment": _assignments(topology.kinds, fold), "edges_foldAngle": fold,
+            "edges_origamisym:bendAngle": bend}
+
+
+def flat_crease_vectors(t_r):
+    """The crease vectors of the flat sheet a developable design folds from, or None.
+
+    A degree-4 vertex unfolds to the plane iff its sector angles a_k = angle(t_k, t_k+1) add up to
+    2 pi; then t_k^flat = |t_k| (cos phi_k, sin phi_k, 0) with phi_k+1 = phi_k + a_k keeps every
+    panel's side lengths and angle (each panel is rigid), turned so that u0^flat = t1 - t3 lies
+    along +e1."""
+    t = np.asarray(t_r, dtype=float)
+    nxt = np.roll(t, -1, axis=0)
+    sector = np.arctan2(np.linalg.norm(np.cross(t, nxt), axis=1), np.einsum("ij,ij->i", t, nxt))
+    if abs(sector.sum() - 2 * np.pi) > DEVELOPABLE_TOLERANCE:
+        return None
+    phi = np.concatenate([[0.0], np.cumsum(sector[:3])])
+    flat = np.linalg.norm(t, axis=1)[:, None] * np.stack([np.cos(phi), np.sin(phi), np.zeros(4)], axis=1)
+    u = flat[0] - flat[2]
+    c, s = u[:2] / np.hypot(u[0], u[1])
+    return flat @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def crease_pattern_frame(pattern, topology, title):
+    """The flat crease pattern (2D coordinates) with the reference state's fold angles as target
+    angles, or None when the design is not developable."""
+    flat = flat_crease_vectors(pattern.t_r)
+    if flat is None:
+        return None
+    sheet = Pattern(pattern.ell, pattern.M, pattern.N, flat).reference()
+    target = np.where(topology.kinds == CREASE, edge_angles(topology, pattern.reference()), 0.0)
+    return {"frame_title": title, "frame_classes": ["creasePattern"], "frame_attributes": ["2D"] + ATTRIBUTES,
+            "vertices_coords": sheet[..., :2].reshape(-1, 2),
+            "edges_assignment": _assignments(topology.kinds, target), "edges_foldAngle": target}
+
+
+def model_properties(model):
+    """``file_origamisym:model`` for a quadratic :class:`~origami_sym.barhinge.energy.BarHingeModel`."""
+    out = {"alpha_s": float(model.alpha_s), "alpha_b": float(model.alpha_b), "alpha_f": float(model.alpha_f)}
+    for key, phi in (("stretching_hessian", model.phi_str), ("bending_hessians", model.phi_bend),
+                     ("fold_hessian", model.phi_fold)):
+        H = getattr(phi, "H", None)
+        if H is None:
+            raise FoldError(f"file_origamisym:model: the model's {key.replace('_hessians', '').replace('_hessian', '')} "
+                            "density is not quadratic; only quadratic densities (their Hessians) can be saved")
+        out[key] = np.asarray(H, dtype=float).tolist()
+    return out
+
+
+def _file_properties(pattern, title, model):
+    out = {"file_spec": 1.2, "file_creator": f"origami-sym {__version__}", "file_title": title,
+           "file_classes": ["singleModel"],
+           "file_origamisym:pattern": {"ell": pattern.ell, "M": pattern.M, "N": pattern.N,
+                                       "t_r": np.asarray(pattern.t_r, dtype=float).tolist()}}
+    if model is not None:
+        out["file_origamisym:model"] = model_properties(model)
+    return out
+
+
+def _clamped(pattern, clamped):
+    c = np.asarray(clamped)
+    if c.shape not in (pattern.shape, (pattern.shape[0] * pattern.shape[1],)) or c.dtype.kind not in "bui" \
+            or not np.all((c == 0) | (c == 1)):
+        raise FoldError(f"vertices_origamisym:clamped must be 0/1 (or booleans) per vertex, shape {pattern.shape}; "
+                        f"got dtype {c.dtype}, shape {c.shape}")
+    return c.reshape(-1).astype(np.int8)
+
+
+def _assemble(pattern, topology, title, frames, clamped, model):
+    """Ordered FOLD content: file metadata, key frame ``frames[0]`` with the mesh, and the other
+    frames as file_frames inheriting the mesh (and the vertex labels) from frame 0."""
+    key, rest = frames[0], frames[1:]
+    doc = _file_properties(pattern, title, model)
+    if len(rest) > 1:
+        doc["file_classes"] = ["singleModel", "animation"]
+    doc.update({k: v for k, v in key.items() if k.startswith("frame_")})
+    doc["vertices_coords"] = key["vertices_coords"]
+    doc["vertices_origamisym:ij"] = _labels(pattern)
+    if clamped is not None:
+        doc["vertices_origamisym:clamped"] = _clamped(pattern, clamped)
+    doc["edges_vertices"] = topology.edges
+    doc.update({k: v for k, v in key.items() if k.startswith("edges_")})
+    doc["faces_vertices"] = topology.faces
+    if rest:
+        doc["file_frames"] = [{"frame_parent": 0, "frame_inherit": True, **f} for f in rest]
+    return doc
+
+
+def _document(pattern, states, title, crease_pattern, clamped, model):
+    topology = grid_topology(pattern.shape)
+    frames = [folded_frame(topology, _finite_coordinates(y, pattern.shape, t), t) for t, y in states]
+    if crease_pattern:
+        cp = crease_pattern_frame(pattern, topology, f"{title}: flat crease pattern")
+        if cp is not None:
+            frames.insert(0, cp)
+    return _assemble(pattern, topology, title, frames, clamped, model)
+
+
+def _plain(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def fold_document(pattern, y, title="origami-sym pattern", clamped=None, model=None):
+    """A FOLD 1.2 dict for vertex positions ``y`` (shape pattern.shape + (3,))."""
+    return _plain(_document(pattern, [(title, y)], title, False, clamped, model))
+
+
+def fold_frames_document(pattern, states, title="origami-sym pattern", crease_pattern=True, clamped=None,
+                         model=None):
+    """One FOLD dict holding several states ``[(frame_title, y), ...]`` of a pattern as frames (the
+    same vertex order); with ``crease_pattern`` and a developable design the flat crease pattern
+    is the key frame (what Origami Simulator and Rabbit Ear fold from) and the states follow."""
+    return _plain(_document(pattern, list(states), title, crease_pattern, clamped, model))
+
+
+def _array_text(block):
+    """JSON text of the rows of a 1D/2D int, float or str array, without the outer brackets.
+    printf-style templates format ints ~4x faster than json.dumps of nested lists; floats use
+    %r, i.e. repr, the shortest string that reads back to the same double (as json does)."""
+    if block.dtype.kind in "US":
+        return json.dumps(block.tolist(), separators=SEP)[1:-1]
+    if block.dtype.kind == "f" and not np.all(np.isfinite(block)):
+        raise FoldError("FOLD arrays must hold finite numbers (JSON has no NaN or Infinity)")
+    item = "%d" if block.dtype.kind in "biu" else "%r"
+    row = item if block.ndim == 1 else "[" + ",".join([item] * block.shape[1]) + "]"
+    return ",".join([row] * len(block)) % tuple(block.ravel().tolist())
+
+
+def _stream(fh, value):
+    if isinstance(value, np.ndarray):
+        fh.write("[")
+        for k in range(0, len(value), CHUNK):
+            fh.write(("," if k else "") + _array_text(value[k:k + CHUNK]))
+        fh.write("]")
+    elif isinstance(value, dict):
+        fh.write("{")
+        for n, (key, item) in enumerate(value.items()):
+            fh.write(("," if n else "") + json.dumps(key) + ":")
+            _stream(fh, item)
+        fh.write("}")
+    elif isinstance(value, list) and value and isinstance(value[0], dict):
+        fh.write("[")
+        for n, item in enumerate(value):
+            fh.write("," if n else "")
+            _stream(fh, item)
+        fh.write("]")
+    else:
+        fh.write(json.dumps(value, separators=SEP, allow_nan=False))
+
+
+def _check_target(path):
+    path = pathlib.Path(path)
+    if path.is_dir():
+        raise FoldError(f"cannot write FOLD file {path}: it is a directory")
+    if not path.parent.is_dir():
+        raise FoldError(f"cannot write FOLD file {path}: directory {path.parent} does not exist")
+    return path
+
+
+def _write(path, doc, warn):
+    path = _check_target(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            _stream(fh, doc)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    nv = len(doc["vertices_coords"])
+    if warn and nv > ORIGAMI_SIMULATOR_VERTEX_LIMIT:
+        print(f"warning: {path.name} has {nv:,} vertices; Origami Simulator stores vertex indices in 16-bit "
+              f"arrays and renders files over {ORIGAMI_SIMULATOR_VERTEX_LIMIT:,} vertices wrongly (docs/fold.md)",
+              file=sys.stderr)
+    return path
+
+
+def write_fold(path, pattern, y, title="origami-sym pattern", clamped=None, model=None, warn=True):
+    """Write one state ``y`` of ``pattern`` as FOLD 1.2 (atomically, streamed)."""
+    return _write(path, _document(pattern, [(title, y)], title, False, clamped, model), warn)
+
+
+def write_fold_frames(path, pattern, states, title="origami-sym pattern", crease_pattern=True, clamped=None,
+                      model=None, warn=True):
+    """Write :func:`fold_frames_document` (atomically, streamed)."""
+    return _write(path, _document(pattern, list(states), title, crease_pattern, clamped, model), warn)
+
+
+def write_crease_pattern(path, pattern, title="origami-sym crease pattern", warn=True):
+    """Write the flat crease pattern of a developable design (one frame); returns None, writing
+    nothing, when the design does not unfold to a flat sheet."""
+    topology = grid_topology(pattern.shape)
+    cp = crease_pattern_frame(pattern, topology, title)
+    if cp is None:
+        return None
+    return _write(path, _assemble(pattern, topology, title, [cp], None, None), warn)

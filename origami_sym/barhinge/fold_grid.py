@@ -1,0 +1,78 @@
+"""The triangulated grid of a pattern as FOLD sees it: faces, edges and signed edge angles,
+all as NumPy arrays (no per-edge Python loop).
+
+Vertex (i, j) of Fig:oridom is stored at array position (r, c) = (i + 1, j + 1) of the
+``pattern.shape`` grid and gets FOLD index v = r n2 + c. Each parallelogram panel (r, c) is
+split along its diagonal (r+1, c)-(r, c+1) (the hinge of psi_1, eq:getBendAngles) into
+
+    face p      = (r, c), (r+1, c), (r, c+1)           ("tri1", p = r (n2 - 1) + c)
+    face P + p  = (r+1, c), (r+1, c+1), (r, c+1)       ("tri2", P = number of panels)
+
+both counterclockwise whenever the panel is (seen from the side its normal n_{i,j,1} points to).
+
+Edges are the sorted vertex pairs [a, b], a < b, in lexicographic order. The pairs starting
+at vertex v are, by increasing b, the panel edge (v, v+1), the diagonal (v, v+n2-1) and the
+panel edge (v, v+n2); so the sorted table is a (vertices, 3) slot array with the missing slots
+masked out, built in one pass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+BOUNDARY, DIAGONAL, CREASE = 0, 1, 2  # edge kinds: "B", the panel diagonals "F", panel edges "M"/"V"
+
+
+@dataclass(frozen=True)
+class GridTopology:
+    shape: tuple
+    faces: np.ndarray  # (2 P, 3) int
+    edges: np.ndarray  # (E, 2) int, sorted pairs, lexicographic order
+    kinds: np.ndarray  # (E,) BOUNDARY / DIAGONAL / CREASE
+    mask: np.ndarray  # (n1, n2, 3) bool: which slots of the slot table are edges
+
+
+def grid_topology(shape):
+    """Faces, edges and edge kinds of the triangulated (n1, n2) vertex grid."""
+    n1, n2 = shape
+    idx = np.arange(n1 * n2).reshape(n1, n2)
+    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()  # (r, c), (r+1, c)
+    c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()  # (r+1, c+1), (r, c+1)
+    faces = np.concatenate([np.stack([a, b, d], axis=1), np.stack([b, c, d], axis=1)])
+    r, col = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
+    mask = np.stack([col < n2 - 1, (col >= 1) & (r < n1 - 1), r < n1 - 1], axis=-1)
+    step = np.array([1, n2 - 1, n2])
+    edges = np.stack(np.broadcast_arrays(idx[..., None], idx[..., None] + step), axis=-1)[mask]
+    kinds = np.empty((n1, n2, 3), dtype=np.int8)
+    kinds[..., 0] = np.where((r == 0) | (r == n1 - 1), BOUNDARY, CREASE)  # (r, c)-(r, c+1)
+    kinds[..., 1] = DIAGONAL
+    kinds[..., 2] = np.where((col == 0) | (col == n2 - 1), BOUNDARY, CREASE)  # (r, c)-(r+1, c)
+    return GridTopology((n1, n2), faces, edges, kinds[mask], mask)
+
+
+def _signed_angle(d, n, m):
+    """FOLD fold angle (radians) from face normal n to m about the edge direction d, where d runs
+    counterclockwise along the face of n: -atan2(d.(n x m) / |d|, n.m). Positive = valley (the
+    faces turn towards their normals). n, m need not be unit (atan2 is scale invariant)."""
+    sine = np.einsum("...k,...k->...", d, np.cross(n, m)) / np.linalg.norm(d, axis=-1)
+    return -np.arctan2(sine, np.einsum("...k,...k->...", n, m))
+
+
+def edge_angles(topology, y):
+    """Signed dihedral angle (degrees, FOLD sign convention) of every edge of the grid for vertex
+    positions ``y`` (n1, n2, 3); 0 on boundary edges. Diagonals carry the panel bending."""
+    y = np.asarray(y, dtype=float)
+    x00, x10, x01, x11 = y[:-1, :-1], y[1:, :-1], y[:-1, 1:], y[1:, 1:]
+    n_tri1 = np.cross(x10 - x00, x01 - x00)
+    n_tri2 = np.cross(x11 - x10, x01 - x10)
+    n1, n2 = topology.shape
+    slots = np.zeros((n1, n2, 3))
+    # (r, c)-(r, c+1), interior rows: tri1 of panel (r, c) runs (r, c+1) -> (r, c), tri2 of (r-1, c) beside it
+    slots[1:-1, :-1, 0] = _signed_angle(y[1:-1, :-1] - y[1:-1, 1:], n_tri1[1:], n_tri2[:-1])
+    # diagonal (r, c+1)-(r+1, c) (slot of its smaller index (r, c+1)): tri1 runs (r+1, c) -> (r, c+1)
+    slots[:-1, 1:, 1] = _signed_angle(x01 - x10, n_tri1, n_tri2)
+    # (r, c)-(r+1, c), interior columns: tri1 of (r, c) runs (r, c) -> (r+1, c), tri2 of (r, c-1) below it
+    slots[:-1, 1:-1, 2] = _signed_angle(y[1:, 1:-1] - y[:-1, 1:-1], n_tri1[:, 1:], n_tri2[:, :-1])
+    return np.degrees(slots[topology.mask])

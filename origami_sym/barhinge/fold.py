@@ -21,6 +21,9 @@ from origami_sym.barhinge.fold_export import (
     write_fold,
     write_fold_frames,
 )
+from origami_sym.barhinge.fold_import import FoldPattern, pattern_from_fold, read_fold
+from origami_sym.barhinge.fold_spec import assert_valid_fold, check_fold
 
-__all__ = ["ORIGAMI_SIMULATOR_VERTEX_LIMIT", "flat_crease_vectors", "fold_document", "fold_frames_document",
-           "write_crease_pattern", "write_fold", "write_fold_frames"]
+__all__ = ["ORIGAMI_SIMULATOR_VERTEX_LIMIT", "FoldPattern", "assert_valid_fold", "check_fold", "flat_crease_vectors",
+           "fold_document", "fold_frames_document", "pattern_from_fold", "read_fold", "write_crease_pattern",
+           "write_fold", "write_fold_frames"]

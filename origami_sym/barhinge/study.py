@@ -68,13 +68,20 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
 
 
 def _write_fold(directory, k, arrays, label):
-    from origami_sym.barhinge.fold import write_fold
+    """reference_<k>.fold and deformed_<k>.fold (one state each), frames_<k>.fold (both states as
+    frames of one file, after the flat crease pattern for developable designs) and, for those,
+    crease_pattern_<k>.fold; all with the same vertex order (docs/fold.md)."""
+    from origami_sym.barhinge.fold import write_crease_pattern, write_fold, write_fold_frames
 
     d = pathlib.Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     pattern = arrays["pattern"]
-    write_fold(d / f"reference_{k}.fold", pattern, arrays["x"], title=f"{label} reference, l = 2^-{k}")
-    write_fold(d / f"deformed_{k}.fold", pattern, arrays["y"], title=f"{label} deformed, l = 2^-{k}")
+    states = [(f"{label} reference, l = 2^-{k}", arrays["x"]), (f"{label} deformed, l = 2^-{k}", arrays["y"])]
+    write_fold(d / f"reference_{k}.fold", pattern, states[0][1], title=states[0][0])  # warns once if too big
+    write_fold(d / f"deformed_{k}.fold", pattern, states[1][1], title=states[1][0], warn=False)
+    write_fold_frames(d / f"frames_{k}.fold", pattern, states, title=f"{label}, l = 2^-{k}", warn=False)
+    write_crease_pattern(d / f"crease_pattern_{k}.fold", pattern, title=f"{label} crease pattern, l = 2^-{k}",
+                         warn=False)
 
 
 def _series(result, ansatz):

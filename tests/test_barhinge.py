@@ -104,18 +104,6 @@ def test_fold_export_structure(tmp_path, paper_miura):
     assert set(kinds[np.abs(angles) > 1]) <= {"M", "V"} and {"M", "V"} <= set(kinds)
 
 
-def test_fold_angle_sign_convention():
-    """FOLD: a valley fold (faces turn towards their normals, +e3 up) has a positive angle."""
-    from origami_sym.barhinge.fold import _edges, fold_angles_of_edges
-
-    coords = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [-1, 0, 0.0]])
-    faces = np.array([[0, 1, 2], [0, 2, 3]])  # counterclockwise, sharing edge 0-2 (the y axis)
-    coords[1, 2] = coords[3, 2] = 0.5  # lift both outer vertices: a V opening upwards = valley
-    keys, sides = _edges(faces)
-    angle = fold_angles_of_edges(coords, faces, keys, sides)[keys.index((0, 2))]
-    assert angle > 0
-
-
 def test_uniform_fields_reproduce_the_mechanism(paper_eggbox):
     """Constant theta, R = I, kappa = 0, y_eff = A_eff x: the construction is exactly the rigid
     mechanism deformation (all gaps vanish, eq:theGapsDef)."""

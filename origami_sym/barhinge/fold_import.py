@@ -102,20 +102,20 @@ def _numbers(value, name, width=None, kind=float):
     if not isinstance(value, list):
         raise FoldError(f"{name} must be an array, got {type(value).__name__}")
     if width is None:
-        entries, lengths_ok = value, True
+        ok = set(map(type, value)) <= allowed
     else:
-        entries = itertools.chain.from_iterable(value) if set(map(type, value)) <= {list} else [None]
-        lengths_ok = set(map(len, value)) <= set(width) if entries != [None] else False
-    if not lengths_ok or not set(map(type, entries)) <= allowed:
+        ok = set(map(type, value)) <= {list} and set(map(len, value)) <= set(width) \
+            and set(map(type, itertools.chain.from_iterable(value))) <= allowed
+    if not ok:
         shape = "numbers" if width is None else f"arrays of {' or '.join(map(str, width))} " + \
             ("integers" if kind is int else "numbers")
         raise FoldError(f"{name} must be an array of {shape}")
+    if width is not None and len(set(map(len, value))) > 1:
+        raise FoldError(f"{name} mixes rows of different lengths")
     try:
         out = np.array(value, dtype=np.int64 if kind is int else float)
     except (ValueError, OverflowError):
-        raise FoldError(f"{name} has rows of different lengths or integers too large") from None
-    if width is not None and out.ndim != 2 and len(value):
-        raise FoldError(f"{name} mixes rows of different lengths")
+        raise FoldError(f"{name} has integers too large") from None
     if kind is float and not np.all(np.isfinite(out)):
         raise FoldError(f"{name} has numbers too large for a double")
     return out
@@ -299,7 +299,8 @@ def _pattern(doc, X, shape, ell, tolerance):
             raise FoldError("file_origamisym:pattern must be an object with ell, M, N and t_r")
         t_r = _numbers(meta["t_r"], "file_origamisym:pattern.t_r", width=(3,))
         ell_meta = _numbers([meta["ell"]], "file_origamisym:pattern.ell")[0]
-        if t_r.shape != (4, 3) or not ell_meta > 0 or (meta["M"], meta["N"]) != (M, N):
+        if t_r.shape != (4, 3) or not ell_meta > 0 or [type(meta["M"]), type(meta["N"])] != [int, int] \
+                or (meta["M"], meta["N"]) != (M, N):
             raise FoldError(f"file_origamisym:pattern (ell, M, N, t_r) does not fit the {shape[0]} x {shape[1]} grid")
         return Pattern(float(ell_meta), M, N, t_r)  # exact; the frames may hold any states
     ell = 1.0 if ell is None else float(ell)

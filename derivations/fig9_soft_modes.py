@@ -1,8 +1,15 @@
 # ---
-# jupytext:
-#   text_representation:
-#     extension: .py
-#     format_name: percent
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
 # ---
 
 # %% [markdown]
@@ -161,11 +168,13 @@ print("orthogonal case: p q = lambda_u lambda_u' lambda_v lambda_v' -> eq:signGC
 # each mode's checks.json); the surfaces are coloured by the Gauss curvature.
 
 # %%
+# As a script: no display, figures only saved (Agg). In Jupyter the kernel has set MPLBACKEND to
+# its inline backend already, so the figures are shown in the notebook as well as saved.
 os.environ.setdefault("MPLBACKEND", "Agg")
 import matplotlib  # noqa: E402
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+INLINE = "inline" in matplotlib.get_backend()
 
 from origami_sym.designs import eggbox, miura, vectors  # noqa: E402
 from origami_sym.surface.output import compute_mode, plot_mode, run_checks, save_figure  # noqa: E402
@@ -191,7 +200,7 @@ for name, design, stem in (("Fig. 9", None, "fig9_soft_modes"), ("generic", GENE
             ax = fig.add_subplot(len(designs), 3, k, projection="3d")
             plot_mode(mode, ax, title=f"{label}: {titles[kind]}  (E = {ch['energy']['E']:.4g})", fig=fig)
     paths = save_figure(fig, os.path.join(OUT, stem))
-    plt.close(fig)
+    plt.show() if INLINE else plt.close(fig)  # inline: show (then closed by the backend)
     print("wrote", paths)
 
 # %% [markdown]

@@ -1,10 +1,15 @@
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
 # ---
 
 # %% [markdown]
@@ -353,8 +358,11 @@ for which in ("u0", "v0"):
             for q in range(4):
                 Kn[p, q] += num(Kst.moduli[k]) * P[p][q].evaluate(s0, rad0, LB._mpq)
     eig = sorted(mpmath.eigsy(Kn)[0], key=abs)
-    print(f"Miura K_{which} eigenvalues at theta = theta+/2:", [mpmath.nstr(e, 8) for e in eig])
     assert abs(eig[0]) < mpmath.mpf(10) ** -40 and abs(eig[1]) < mpmath.mpf(10) ** -40 and min(eig[2:]) > 0
+    # the rank-2 kernel is proved exactly above ("stiffness-kernel"), so the two smallest are 0;
+    # the eigensolver's ~1e-60 residues are round-off at mpmath's working precision, not values
+    shown = ["0 (exact kernel)"] * 2 + [mpmath.nstr(e, 8) for e in eig[2:]]
+    print(f"Miura K_{which} eigenvalues at theta = theta+/2:", shown)
 
 # %% [markdown]
 # ## Errata found here (details: docs/paper-errata.md)

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from origami_sym.barhinge.energy import bending_angles
+from origami_sym.barhinge.energy import BarHingeModel, bending_angles
 from origami_sym.barhinge.fold import (
     ORIGAMI_SIMULATOR_VERTEX_LIMIT,
     check_fold,
@@ -233,6 +233,8 @@ def test_bad_output_and_input_leave_nothing_behind(tmp_path, paper_miura):
         write_fold(tmp_path / "missing" / "x.fold", pattern, states["bent"])
     with pytest.raises(FoldError, match="clamped"):
         write_fold(target, pattern, states["bent"], clamped=np.full(pattern.shape, 0.5))
+    with pytest.raises(FoldError, match="bending density is not quadratic"):
+        write_fold(target, pattern, states["bent"], model=BarHingeModel(phi_bend=lambda z, variant=None: 0 * z[..., 0]))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.fold"]
 
 

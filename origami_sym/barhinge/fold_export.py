@@ -120,8 +120,9 @@ def model_properties(model):
                      ("fold_hessian", model.phi_fold)):
         H = getattr(phi, "H", None)
         if H is None:
-            raise FoldError(f"file_origamisym:model: the model's {key.replace('_hessians', '').replace('_hessian', '')} "
-                            "density is not quadratic; only quadratic densities (their Hessians) can be saved")
+            name = key.split("_")[0]
+            raise FoldError(f"file_origamisym:model: the model's {name} density is not quadratic; only quadratic "
+                            "densities (their Hessians) can be saved")
         out[key] = np.asarray(H, dtype=float).tolist()
     return out
 

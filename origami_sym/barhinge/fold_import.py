@@ -65,7 +65,8 @@ def load_fold_text(text):
     try:
         doc = json.loads(text, parse_constant=_refuse_constant, object_pairs_hook=_no_duplicates)
     except json.JSONDecodeError as exc:
-        raise FoldError(f"the FOLD file is not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+        where = f"line {exc.lineno}, column {exc.colno}"
+        raise FoldError(f"the FOLD file is not valid JSON: {exc.msg} at {where}") from None
     except RecursionError:
         raise FoldError("the FOLD file nests arrays or objects too deeply") from None
     if not isinstance(doc, dict):

@@ -83,7 +83,8 @@ def _resolve_frames(doc, problems):
         if not isinstance(inherit, bool):
             problems.add(f"file_frames[{n - 1}].frame_inherit", "must be true or false")
         if parent is not None and not (_is_int(parent) and 0 <= parent < n):
-            problems.add(f"file_frames[{n - 1}].frame_parent", f"must name an earlier frame (0..{n - 1}), got {parent!r}")
+            problems.add(f"file_frames[{n - 1}].frame_parent",
+                         f"must name an earlier frame (0..{n - 1}), got {parent!r}")
             parent = None
         base = dict(frames[parent]) if inherit is True and parent is not None else {}
         base.update(frame)

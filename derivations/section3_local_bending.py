@@ -30,7 +30,11 @@ import sympy as sp
 from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.identities import verify
 from origami_sym.identities import energy as EN
-from origami_sym.identities import local_bending as LB
+from origami_sym.testing import cells as CELLS
+from origami_sym.algebra import tower_linalg as LA
+from origami_sym.algebra import numbers as NUM
+from origami_sym.identities import sec3_local_bending as LB
+from origami_sym.identities import sec4_moduli as M4
 from origami_sym.kinematics.interval import mechanism_interval
 from origami_sym.tensors import DerivationGraph
 from origami_sym.tensors import bending
@@ -66,11 +70,11 @@ g = DerivationGraph(DESIGNS["generic"])
 m = g["mechanism"]
 A = LB.compat_first_matrix(m)
 K = LB.compat_second_vectors(m)
-rows, cols = LB.pivots(A)
+rows, cols = LA.pivots(A)
 print("rank of eq:compatBendFirst:", len(rows), " pivots in columns", cols)
 assert len(rows) == 8
-assert all(x.is_zero() for row in LB.matmul(A, K) for x in row)
-assert len(LB.pivots(LB.transpose(K))[0]) == 4
+assert all(x.is_zero() for row in LA.matmul(A, K) for x in row)
+assert len(LA.pivots(LA.transpose(K))[0]) == 4
 for name, d in DESIGNS.items():
     print(name)
     assert all(r.status == "proved" for r in proved(d, ["lemma3.1-compat"]))
@@ -167,12 +171,12 @@ for name, d in DESIGNS.items():
 # the compatible z is invertible (no compatible bending-free mode).
 
 # %%
-Acb = LB.matrix_of(lambda z: LB.comp_bend_equiv(m, z), 12, m.tower)
-rows, cols = LB.pivots(Acb)
+Acb = LA.matrix_of(lambda z: LB.comp_bend_equiv(m, z), 12, m.tower)
+rows, cols = LA.pivots(Acb)
 print("rank of eq:compBendEquiv:", len(rows), "pivot columns", cols)
 assert len(rows) == 8 and cols == list(range(8))
-Mmi = LB.matrix_of(lambda z: LB.micon1(m, z), 8, m.tower)
-assert len(LB.pivots(Mmi)[0]) == 4
+Mmi = LA.matrix_of(lambda z: LB.micon1(m, z), 8, m.tower)
+assert len(LA.pivots(Mmi)[0]) == 4
 for name, d in DESIGNS.items():
     print(name)
     assert all(r.status == "proved" for r in
@@ -210,7 +214,7 @@ assert all(r.status == "proved" for r in proved(None, ["step4-lagrange"]))
 # %%
 print(" panel  s  (eq:getBendAngles)   eq:ugly signs")
 for k in range(1, 5):
-    print(f"  P{k}   {LB.SIGMA[k]:+d}                      {LB.UGLY_SIGNS[(k, 1)]:+d} {LB.UGLY_SIGNS[(k, 2)]:+d}")
+    print(f"  P{k}   {M4.SIGMA[k]:+d}                      {M4.UGLY_SIGNS[(k, 1)]:+d} {M4.UGLY_SIGNS[(k, 2)]:+d}")
 keys = [f"step5-psi-P{k}" for k in range(1, 5)] + [f"step3-ugly-P{k}" for k in range(1, 5)] + ["step3-cofactor"]
 assert all(r.status == "proved" for r in proved(None, keys))
 assert all(r.status == "false" for r in proved(None, ["step5-psi-P1", "step5-psi-P3"] +
@@ -246,16 +250,16 @@ cells = {}
 
 def angles(lv):
     if lv not in cells:
-        cells[lv] = LB.numeric_angles(LB.numeric_cell(m, theta, lv, kappa, R_eff, omega, xi))
+        cells[lv] = CELLS.numeric_angles(CELLS.numeric_cell(m, theta, lv, kappa, R_eff, omega, xi))
     return cells[lv]
 
 
 tr = design.intrinsic_vectors
-for k, (i, j) in enumerate(LB.PANELS, start=1):
+for k, (i, j) in enumerate(M4.PANELS, start=1):
     for a in (1, 2):
-        c = LB.extrapolate_zero(lambda lv: angles(lv)[(k, a)] / lv, mpmath.mpf("1e-8"), 4)
-        dvec = tr[i - 1] - tr[j - 1] if LB.FIRST_ANGLE_MINUS[k] == (a == 1) else tr[i - 1] + tr[j - 1]
-        expected = LB.SIGMA[k] * mpmath.mpf(sp.N(sp.sqrt(dvec.dot(dvec)), 70)) * kappa[k - 1]
+        c = CELLS.extrapolate_zero(lambda lv: angles(lv)[(k, a)] / lv, mpmath.mpf("1e-8"), 4)
+        dvec = tr[i - 1] - tr[j - 1] if M4.FIRST_ANGLE_MINUS[k] == (a == 1) else tr[i - 1] + tr[j - 1]
+        expected = M4.SIGMA[k] * mpmath.mpf(sp.N(sp.sqrt(dvec.dot(dvec)), 70)) * kappa[k - 1]
         print(f"  P{k} psi_{a}/l -> {mpmath.nstr(c, 20):>24s}   s b kappa = {mpmath.nstr(expected, 20)}")
         assert abs(c - expected) < mpmath.mpf(10) ** -25
 
@@ -292,8 +296,8 @@ HESS = [(2, R(1, 2), 1), (1, R(-1, 3), 3), (R(3, 2), R(1, 4), 1), (1, R(2, 3), 2
 gH = DerivationGraph(design, hessians=HESS)
 mH = gH["mechanism"]
 s_ = mpmath.tan(theta / 2)
-rad = mH.tower.radical_values(s_, LB._mpq, mpmath.sqrt)
-ev = lambda e: e.evaluate(s_, rad, LB._mpq)
+rad = mH.tower.radical_values(s_, NUM._mpq, mpmath.sqrt)
+ev = lambda e: e.evaluate(s_, rad, NUM._mpq)
 G = LB.gen_param_basis(gH)
 coeffs = [mpmath.mpf(x) for x in ("0.5", "-1.2", "0.8", "0.3")]
 z = [sum(ev(G[r][c]) * coeffs[c] for c in range(4)) for r in range(8)]
@@ -303,16 +307,16 @@ cellsH = {}
 
 def anglesH(lv):
     if lv not in cellsH:
-        cellsH[lv] = LB.numeric_angles(LB.numeric_cell(mH, theta, lv, kz, R_eff, omega, xi))
+        cellsH[lv] = CELLS.numeric_angles(CELLS.numeric_cell(mH, theta, lv, kz, R_eff, omega, xi))
     return cellsH[lv]
 
 
 num = lambda x: mpmath.mpf(sp.N(x, 70))
-areas = [num(tr[i - 1].cross(tr[j - 1]).norm()) for i, j in LB.PANELS]
+areas = [num(tr[i - 1].cross(tr[j - 1]).norm()) for i, j in M4.PANELS]
 A0 = num((tr[0] - tr[2]).cross(tr[1] - tr[3]).norm())
 H = [[[num(h[0]), num(h[1])], [num(h[1]), num(h[2])]] for h in HESS]
 cubic = [(3, -2), (1, 5), (-4, 1), (2, 2)]
-limit = LB.extrapolate_zero(lambda lv: LB.numeric_cell_energy(anglesH(lv), areas, H, cubic) / (lv ** 2 * A0),
+limit = CELLS.extrapolate_zero(lambda lv: CELLS.numeric_cell_energy(anglesH(lv), areas, H, cubic) / (lv ** 2 * A0),
                             mpmath.mpf("1e-8"), 4)
 b = [num(x) for x in gH["b"]]
 sum_b = sum(bk * kk ** 2 for bk, kk in zip(b, kz))
@@ -344,14 +348,14 @@ g0 = DerivationGraph(DESIGNS["miura"])
 m0 = g0["mechanism"]
 th0 = mpmath.mpf(mechanism_interval(DESIGNS["miura"]).theta_plus) / 2
 s0 = mpmath.tan(th0 / 2)
-rad0 = m0.tower.radical_values(s0, LB._mpq, mpmath.sqrt)
+rad0 = m0.tower.radical_values(s0, NUM._mpq, mpmath.sqrt)
 for which in ("u0", "v0"):
     Kst = g0["K_" + which]
     Kn = mpmath.matrix(4, 4)
     for k, P in Kst.terms.items():
         for p in range(4):
             for q in range(4):
-                Kn[p, q] += num(Kst.moduli[k]) * P[p][q].evaluate(s0, rad0, LB._mpq)
+                Kn[p, q] += num(Kst.moduli[k]) * P[p][q].evaluate(s0, rad0, NUM._mpq)
     eig = sorted(mpmath.eigsy(Kn)[0], key=abs)
     print(f"Miura K_{which} eigenvalues at theta = theta+/2:", [mpmath.nstr(e, 8) for e in eig])
     assert abs(eig[0]) < mpmath.mpf(10) ** -40 and abs(eig[1]) < mpmath.mpf(10) ** -40 and min(eig[2:]) > 0

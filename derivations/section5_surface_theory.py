@@ -37,16 +37,17 @@ import time
 import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
-from origami_sym.identities import surface as S
+from origami_sym.identities import sec5_surface_generic as SG
+from origami_sym.identities import sec5_surface as S
 from origami_sym.identities import verify
 from origami_sym.identities.registry import IDENTITIES
 from origami_sym.tensors import DerivationGraph
 
 R = sp.Rational
 START = time.perf_counter()
-J = S.SymJet()
+J = SG.SymJet()
 u, v, du, dv, A = J.u, J.v, J.du, J.dv, J.A
-a, b = S.sym_dot(du, u), S.sym_dot(dv, v)  # u'.u, v'.v
+a, b = SG.sym_dot(du, u), SG.sym_dot(dv, v)  # u'.u, v'.v
 e3 = [0, 0, 1]
 print("u =", u, " v =", v, " A = e3.(u x v) =", A)
 
@@ -60,10 +61,10 @@ print("u =", u, " v =", v, " A = e3.(u x v) =", A)
 
 # %%
 wu, wv = J.omega()
-res = sp.cancel(S.sym_dot(wu, dv) - S.sym_dot(wv, du))
+res = sp.cancel(SG.sym_dot(wu, dv) - SG.sym_dot(wv, du))
 print("omega_u0.v' - omega_v0.u' =", sp.factor(res))
-assert sp.expand(res - J.t * J.dtheta(S.sym_dot(u, v))) == 0
-vec = [sp.cancel(x + J.g1 * y - z - J.g2 * w) for x, y, z, w in zip(S.sym_cross(wu, v), dv, S.sym_cross(wv, u), du)]
+assert sp.expand(res - J.t * J.dtheta(SG.sym_dot(u, v))) == 0
+vec = [sp.cancel(x + J.g1 * y - z - J.g2 * w) for x, y, z, w in zip(SG.sym_cross(wu, v), dv, SG.sym_cross(wv, u), du)]
 assert vec == [0, 0, 0]
 
 # %% [markdown]
@@ -79,7 +80,7 @@ assert vec == [0, 0, 0]
 # an exact rational rotation R, then contract with u0~, v0~.
 
 # %%
-FF = S.sym_fundamental_forms(J, wu, wv)
+FF = SG.sym_fundamental_forms(J, wu, wv)
 II, I, p, q = FF["II"], FF["I"], FF["p"], FF["q"]
 f = lambda F, x, y: sp.cancel((x.T * F * y)[0])
 for i in range(3):
@@ -95,10 +96,10 @@ assert sp.cancel(uv_ - A * J.t) == 0 and sp.cancel(vu_ - A * J.t) == 0
 # right. The printed *middle* expressions, e.g. u0~.II u0~ = u.(omega_u0 x e3), have the wrong sign:
 
 # %%
-mid = {"u.(omega_u0 x e3)": (uu, S.sym_dot(u, S.sym_cross(wu, e3))),
-       "v.(omega_v0 x e3)": (vv, S.sym_dot(v, S.sym_cross(wv, e3))),
-       "u.(omega_v0 x e3)": (uv_, S.sym_dot(u, S.sym_cross(wv, e3))),
-       "v.(omega_u0 x e3)": (vu_, S.sym_dot(v, S.sym_cross(wu, e3)))}
+mid = {"u.(omega_u0 x e3)": (uu, SG.sym_dot(u, SG.sym_cross(wu, e3))),
+       "v.(omega_v0 x e3)": (vv, SG.sym_dot(v, SG.sym_cross(wv, e3))),
+       "u.(omega_v0 x e3)": (uv_, SG.sym_dot(u, SG.sym_cross(wv, e3))),
+       "v.(omega_u0 x e3)": (vu_, SG.sym_dot(v, SG.sym_cross(wu, e3)))}
 for name, (form, printed) in mid.items():
     assert sp.cancel(form + printed) == 0 and sp.cancel(form - printed) != 0
     print(f"II entry = -{name}   (printed: +{name})")
@@ -113,7 +114,7 @@ for name, (form, printed) in mid.items():
 
 # %%
 assert sp.cancel(b * uu + a * vv) == 0  # (v'.v) u0~.II u0~ = -(u'.u) v0~.II v0~
-nu = -(S.sym_dot(v, v) / S.sym_dot(u, u)) * a / b  # eq:PoissonsRatioDesign
+nu = -(SG.sym_dot(v, v) / SG.sym_dot(u, u)) * a / b  # eq:PoissonsRatioDesign
 k_u0, k_v0 = uu / f(I, p, p), vv / f(I, q, q)
 assert sp.cancel(k_u0 - nu * k_v0) == 0
 print("kappa_u0 / kappa_v0 = nu  (wherever kappa_v0 != 0)")
@@ -156,7 +157,7 @@ print("A K_Brioschi(E, F, G) = nabla_0^perp.[Gamma nabla_0 theta]: proved for ge
 # them. We *read off* the coefficients.
 
 # %%
-wxw = S.sym_cross(wu, wv)
+wxw = SG.sym_cross(wu, wv)
 C = [sp.expand(J.D(wu[i], "v") - J.D(wv[i], "u") - wxw[i]) for i in range(3)]
 x, dux, dvx = (J.k, J.t), (J.ku, J.tu), (J.kv, J.tv)
 Mu_derived = sp.Matrix(2, 2, lambda i, j: sp.cancel(-C[i].coeff(dux[j])))
@@ -164,7 +165,7 @@ Mv_derived = sp.Matrix(2, 2, lambda i, j: sp.cancel(C[i].coeff(dvx[j])))
 M_derived = [sp.Matrix(2, 2, lambda i, j: sp.cancel(-C[i].coeff(gk).coeff(x[j]))) for gk in (J.g1, J.g2)]
 print("M_u0 =", Mu_derived.applyfunc(sp.factor))
 print("M_v0 =", Mv_derived.applyfunc(sp.factor))
-gamma_eq, msys, printed = S.printed_gen_pde(J)
+gamma_eq, msys, printed = SG.printed_gen_pde(J)
 assert (Mu_derived - sp.Matrix(printed["M_u0"])).applyfunc(sp.cancel) == sp.zeros(2, 2)
 assert (Mv_derived - sp.Matrix(printed["M_v0"])).applyfunc(sp.cancel) == sp.zeros(2, 2)
 M_printed = sp.Matrix(printed["M"])

@@ -1,6 +1,6 @@
 """Local bending kinematics (Sec. 3.2), bending angles and moduli (Sec. 4.3 Steps 3-8), energy identities.
 
-Every registered identity of origami_sym.identities.local_bending / .energy is proved in both tiers
+Every registered identity of origami_sym.identities.sec3_local_bending / .sec4_moduli / .energy is proved in both tiers
 (design identities for the paper's Miura, Eggbox and the generic design; structural ones once, they
 do not depend on the design), every perturbed identity is reported false by every tier, and every
 erratum's printed form is false while the corrected form is proved. The numeric tests build a bent
@@ -21,13 +21,16 @@ from origami_sym.identities import verify
 from origami_sym.identities.registry import Identity
 from origami_sym.identities.runner import perturbed, selected
 from origami_sym.identities import energy as EN
-from origami_sym.identities import local_bending as LB
+from origami_sym.testing import cells as CELLS
+from origami_sym.algebra import numbers as NUM
+from origami_sym.identities import sec3_local_bending as LB
+from origami_sym.identities import sec4_moduli as M4
 from origami_sym.kinematics.interval import mechanism_interval
 from origami_sym.tensors import DerivationGraph
 from origami_sym.tensors import bending
 
 ROOT = Path(__file__).resolve().parents[1]
-MINE = [i for i in selected() if i.build.__module__ in (LB.__name__, EN.__name__)]
+MINE = [i for i in selected() if i.build.__module__ in (LB.__name__, M4.__name__, EN.__name__)]
 DESIGN = [i for i in MINE if i.kind == "design"]
 STRUCTURAL = [i for i in MINE if i.kind == "structural"]
 
@@ -162,7 +165,7 @@ def _angles_fn(mech, theta, kappa):
 
     def angles(l):
         if l not in cache:
-            cache[l] = LB.numeric_angles(LB.numeric_cell(mech, theta, l, kappa, R_eff, _mpl(OMEGA), mpmath.mpf(XI)))
+            cache[l] = CELLS.numeric_angles(CELLS.numeric_cell(mech, theta, l, kappa, R_eff, _mpl(OMEGA), mpmath.mpf(XI)))
         return cache[l]
 
     return angles
@@ -180,14 +183,14 @@ def test_step5_first_order_angles_numeric(any_design):
     kappa = _mpl(KAPPA)
     angles = _angles_fn(g["mechanism"], _theta(any_design), kappa)
     t = any_design.intrinsic_vectors
-    for k, (i, j) in enumerate(LB.PANELS, start=1):
+    for k, (i, j) in enumerate(M4.PANELS, start=1):
         for a in (1, 2):
-            c = LB.extrapolate_zero(lambda l: angles(l)[(k, a)] / l, mpmath.mpf("1e-8"), 4)
-            minus = LB.FIRST_ANGLE_MINUS[k] == (a == 1)
+            c = CELLS.extrapolate_zero(lambda l: angles(l)[(k, a)] / l, mpmath.mpf("1e-8"), 4)
+            minus = M4.FIRST_ANGLE_MINUS[k] == (a == 1)
             d = t[i - 1] - t[j - 1] if minus else t[i - 1] + t[j - 1]
             b = _num(sp.sqrt(d.dot(d)))
-            assert abs(c - LB.SIGMA[k] * b * kappa[k - 1]) < mpmath.mpf(10) ** -25, (k, a)
-            if LB.SIGMA[k] < 0:  # the printed eq:psiResult1-2 (+ l b kappa) is off by the sign
+            assert abs(c - M4.SIGMA[k] * b * kappa[k - 1]) < mpmath.mpf(10) ** -25, (k, a)
+            if M4.SIGMA[k] < 0:  # the printed eq:psiResult1-2 (+ l b kappa) is off by the sign
                 assert abs(c - b * kappa[k - 1]) > mpmath.mpf("0.1")
 
 
@@ -195,8 +198,8 @@ def _compatible_z(g, theta, coeffs):
     """z = G (bend, twist, dth_u0, dth_v0): a solution of eq:micon1 (remark3.4-genparam), numerically."""
     m = g["mechanism"]
     s = mpmath.tan(theta / 2)
-    rad = m.tower.radical_values(s, LB._mpq, mpmath.sqrt)
-    ev = lambda e: e.evaluate(s, rad, LB._mpq)
+    rad = m.tower.radical_values(s, NUM._mpq, mpmath.sqrt)
+    ev = lambda e: e.evaluate(s, rad, NUM._mpq)
     G = LB.gen_param_basis(g)
     z = [sum(ev(G[r][c]) * coeffs[c] for c in range(4)) for r in range(8)]
     B = [[ev(x) for x in row] for row in g["B"]]
@@ -212,11 +215,11 @@ def test_step8_cell_energy_numeric(any_design):
                                             mpmath.mpf("0.3")])
     angles = _angles_fn(g["mechanism"], theta, kappa)
     t = any_design.intrinsic_vectors
-    areas = [_num(t[i - 1].cross(t[j - 1]).norm()) for i, j in LB.PANELS]
+    areas = [_num(t[i - 1].cross(t[j - 1]).norm()) for i, j in M4.PANELS]
     A0 = _num((t[0] - t[2]).cross(t[1] - t[3]).norm())
     H = [[[_num(h[0]), _num(h[1])], [_num(h[1]), _num(h[2])]] for h in HESS]
     cubic = [_mpl(c) for c in CUBIC]
-    limit = LB.extrapolate_zero(lambda l: LB.numeric_cell_energy(angles(l), areas, H, cubic) / (l ** 2 * A0),
+    limit = CELLS.extrapolate_zero(lambda l: CELLS.numeric_cell_energy(angles(l), areas, H, cubic) / (l ** 2 * A0),
                                 mpmath.mpf("1e-8"), 4)
     b = [_num(x) for x in g["b"]]
     expected = sum(bk * kk ** 2 for bk, kk in zip(b, kappa))
@@ -241,8 +244,8 @@ def test_stiffness_psd_rank_two_numeric(any_design):
     for frac in (0.2, 0.75):
         theta = _theta(any_design, frac)
         s = mpmath.tan(theta / 2)
-        rad = m.tower.radical_values(s, LB._mpq, mpmath.sqrt)
-        ev = lambda e: e.evaluate(s, rad, LB._mpq)
+        rad = m.tower.radical_values(s, NUM._mpq, mpmath.sqrt)
+        ev = lambda e: e.evaluate(s, rad, NUM._mpq)
         for which in ("u0", "v0"):
             K = g["K_" + which]
             Kn = mpmath.matrix(4, 4)

@@ -1,4 +1,5 @@
-"""Surface-theory identities (Sec. 5.1, eq:signGC, Appendix C): origami_sym/identities/surface.py.
+"""Surface-theory identities (Sec. 5.1, eq:signGC, Appendix C): origami_sym/identities/sec5_surface.py,
+appendix_c.py and sec5_surface_generic.py.
 
 * every identity is proved in the exact and the sampled tier (Miura, Eggbox, the generic
   u.v != 0 design; structural ones once);
@@ -20,7 +21,8 @@ from scipy.integrate import solve_ivp
 from origami_sym.identities import verify
 from origami_sym.identities.registry import IDENTITIES
 from origami_sym.identities.runner import perturbed, selected
-from origami_sym.identities import surface as S
+from origami_sym.identities import sec5_surface_generic as SG
+from origami_sym.identities import sec5_surface as S
 from origami_sym.tensors import DerivationGraph
 
 DESIGN_KEYS = ["bending-twisting-modes", "curvatures-to-strains", "final-omega-param", "gauss-curvature",
@@ -42,7 +44,8 @@ def designs(paper_miura, paper_eggbox, generic):
 
 def test_all_surface_identities_are_listed():
     selected()  # loads the modules
-    mine = {k for k, v in IDENTITIES.items() if v.build.__module__ == S.__name__}
+    modules = {S.__name__, SG.__name__, "origami_sym.identities.appendix_c"}
+    mine = {k for k, v in IDENTITIES.items() if v.build.__module__ in modules}
     assert mine == set(DESIGN_KEYS + ORTHOGONAL_KEYS + STRUCTURAL_KEYS)
 
 
@@ -158,11 +161,11 @@ def test_plausible_misprints_of_M_are_false(designs):
 def test_structural_M_system_coefficients_are_derived_not_assumed():
     """Extract M_u0, M_v0, M from the in-plane compatibility residual (generic symbols) and
     compare with the printed formulas entry by entry."""
-    J = S.SymJet()
+    J = SG.SymJet()
     wu, wv = J.omega()
-    wxw = S.sym_cross(wu, wv)
+    wxw = SG.sym_cross(wu, wv)
     comp = [sp.expand(J.D(wu[i], "v") - J.D(wv[i], "u") - wxw[i]) for i in range(2)]
-    _, _, printed = S.printed_gen_pde(J)
+    _, _, printed = SG.printed_gen_pde(J)
     x, dux, dvx = (J.k, J.t), (J.ku, J.tu), (J.kv, J.tv)
     for i in range(2):
         for j in range(2):

@@ -8,8 +8,11 @@ are checked by polarization on all basis pairs.
 
 from __future__ import annotations
 
-from origami_sym.identities.local_bending import (
-    _KERNEL, _TOWER, bend_kernel, graph_cached, inverse, kernel_certificate, matmul, transpose)
+from origami_sym.algebra.tower_linalg import inverse, kernel_certificate, matmul, transpose
+from origami_sym.identities.common import KERNEL as _KERNEL
+from origami_sym.identities.common import TOWER as _TOWER
+from origami_sym.identities.common import graph_cached
+from origami_sym.identities.sec3_local_bending import bend_kernel
 from origami_sym.identities.registry import Residuals, identity
 from origami_sym.kinematics.exact import cross, dot
 

@@ -33,16 +33,17 @@ class Result:
         return dict(self.__dict__)
 
 
-def _load_all():
-    # importing the modules registers their identities
-    from origami_sym.identities import kinematics  # noqa: F401
+# the identity modules in registry order (the order of `verify` output): importing one
+# registers its identities
+MODULES = ("kinematics", "sec3_local_bending", "sec4_moduli", "sec5_surface", "appendix_c",
+           "sec5_surface_generic", "energy")
 
-    for name in ("local_bending", "surface", "energy"):
-        try:
-            __import__(f"origami_sym.identities.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"origami_sym.identities.{name}":
-                raise
+
+def _load_all():
+    import importlib
+
+    for name in MODULES:
+        importlib.import_module(f"origami_sym.identities.{name}")
 
 
 def selected(keys=None):

@@ -1,0 +1,1 @@
+"""Helpers for tests and notebooks (numeric reference tiers); not used on the proof path."""

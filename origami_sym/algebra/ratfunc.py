@@ -61,20 +61,45 @@ class RatFunc:
 
     # arithmetic -------------------------------------------------------------
     def __add__(self, other: "RatFunc") -> "RatFunc":
-        if self.den == other.den:
-            return RatFunc(self.num + other.num, self.den)
-        return RatFunc(self.num * other.den + other.num * self.den, self.den * other.den)
+        # Henrici: with g = gcd(b, d), a/b + c/d = (a d/g + c b/g)/(b d/g), and only gcd(num, g)
+        # can cancel; the full gcd of the product was the verification hot spot (issue 11)
+        a, b, c, d = self.num, self.den, other.num, other.den
+        if a.is_zero():
+            return other
+        if c.is_zero():
+            return self
+        if b == d:
+            return RatFunc(a + c, b)
+        g = b.gcd(d)
+        if g.is_one():
+            return RatFunc(a * d + c * b, b * d, _normalized=True)
+        bg, dg = b // g, d // g
+        num = a * dg + c * bg
+        if num.is_zero():
+            return RatFunc(num, _ONE, _normalized=True)
+        h = num.gcd(g)
+        den = bg * d
+        if not h.is_one():
+            num, den = num // h, den // h
+        return RatFunc(num, den, _normalized=True)
 
     def __sub__(self, other: "RatFunc") -> "RatFunc":
-        if self.den == other.den:
-            return RatFunc(self.num - other.num, self.den)
-        return RatFunc(self.num * other.den - other.num * self.den, self.den * other.den)
+        return self + (-other)
 
     def __neg__(self) -> "RatFunc":
         return RatFunc(-self.num, self.den, _normalized=True)
 
     def __mul__(self, other: "RatFunc") -> "RatFunc":
-        return RatFunc(self.num * other.num, self.den * other.den)
+        # cross-cancel gcd(a, d), gcd(c, b) of reduced inputs: the product is then reduced
+        a, b, c, d = self.num, self.den, other.num, other.den
+        if a.is_zero() or c.is_zero():
+            return RatFunc(flint.fmpq_poly(), _ONE, _normalized=True)
+        g1, g2 = a.gcd(d), c.gcd(b)
+        if not g1.is_one():
+            a, d = a // g1, d // g1
+        if not g2.is_one():
+            c, b = c // g2, b // g2
+        return RatFunc(a * c, b * d, _normalized=True)
 
     def inverse(self) -> "RatFunc":
         if self.num.is_zero():

@@ -168,6 +168,10 @@ class Elem:
 
     def __add__(self, other):
         other = self._coerce(other)
+        if other.is_zero():  # zeros are frequent (sparse systems); skip the walk down the levels
+            return self
+        if self.is_zero():
+            return other
         k = max(self.k, other.k)
         if k == 0:
             return Elem(self.tower, 0, self.a + other.a, None)
@@ -190,6 +194,8 @@ class Elem:
 
     def __mul__(self, other):
         other = self._coerce(other)
+        if self.is_zero() or other.is_zero():
+            return self.tower.zero()
         k = max(self.k, other.k)
         if k == 0:
             return Elem(self.tower, 0, self.a * other.a, None)

@@ -66,6 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
     vf.add_argument("--json", action="store_true")
     vf.add_argument("--printed", action="store_true",
                     help="also evaluate the paper's printed forms of the errata (expected: false)")
+    vf.add_argument("--no-cache", action="store_true",
+                    help="recompute everything: neither read nor write the cache ($ORIGAMI_SYM_CACHE, "
+                         "default ~/.cache/origami-sym) of exact-tier verdicts and derived nodes")
 
     from origami_sym.surface.cli import add_soft_mode_parser
 
@@ -298,8 +301,8 @@ def _cmd_verify(args):
     from origami_sym.identities import verify
 
     design = parse_design(args.design)
-    results = verify(design, tier=args.tier)
-    printed = verify(design, tier=args.tier, use_printed=True) if args.printed else []
+    results = verify(design, tier=args.tier, cache=not args.no_cache)
+    printed = verify(design, tier=args.tier, use_printed=True, cache=not args.no_cache) if args.printed else []
     if args.json:
         print(json.dumps({"design": design_summary(design), "results": [r.as_dict() for r in results],
                           "printed_forms": [r.as_dict() for r in printed]}, indent=1))
@@ -317,6 +320,9 @@ def _cmd_verify(args):
         n_ok = sum(r.status == "proved" for r in results)
         n_na = sum(r.status == "n/a" for r in results)
         print(f"{n_ok}/{len(results) - n_na} proved in {total:.2f} s" + (f" ({n_na} not applicable)" if n_na else ""))
+        n_cached = sum(r.cached for r in results)
+        if n_cached:
+            print(f"{n_cached} exact-tier verdicts read from the cache (same engine, same design); --no-cache re-proves")
     return 0 if all(r.status in ("proved", "n/a") for r in results) else 1
 
 

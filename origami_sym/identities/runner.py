@@ -28,9 +28,10 @@ class Result:
     seconds: float
     detail: str = ""
     erratum: str | None = None
+    cached: bool = False  # read from the disk cache (not part of the report: the verdict is the same)
 
     def as_dict(self):
-        return dict(self.__dict__)
+        return {k: v for k, v in self.__dict__.items() if k != "cached"}
 
 
 # the identity modules in registry order (the order of `verify` output): importing one
@@ -74,14 +75,25 @@ def _scale(x, factor):
     return x * factor + (factor - 1) * (x.tower.one() if x.is_zero() else x.tower.zero())
 
 
-def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False):
-    """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all."""
+def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False, cache=False):
+    """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all.
+
+    Designs without an exact tier (float or non-constructible entries, see
+    :mod:`origami_sym.identities.applicability`) get "n/a" exact results with the reason
+    and a sampled tier on their exact surrogate. ``cache=True`` reads and writes exact-tier
+    verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`)."""
+    from origami_sym.identities.applicability import exact_tier_reason, sampling_design
     from origami_sym.tensors import DerivationGraph
 
     tiers = ("exact", "sampled") if tier == "all" else (tier,)
-    graph = DerivationGraph(design, hessians=hessians) if design is not None else None
-    if graph is not None and "exact" in tiers:
-        design.require_exact("exact verification")
+    if tier not in ("exact", "sampled", "all"):
+        raise ValueError(f"tier must be exact, sampled or all, got {tier!r}")
+    no_exact = exact_tier_reason(design) if design is not None else None
+    graph = None
+    if design is not None:
+        surrogate = sampling_design(design) if no_exact else design
+        graph = DerivationGraph(surrogate, hessians=hessians, cache=cache and not no_exact)
+    verdicts = _Verdicts(graph, use_printed) if cache and identities is None and not no_exact else None
     results = []
     for ident in identities if identities is not None else selected(keys):
         if ident.kind == "design" and graph is None:
@@ -90,8 +102,60 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         if builder is None:
             continue
         for t in tiers:
-            results.append(_run_one(ident, builder, t, graph))
+            if t == "exact" and no_exact and ident.kind == "design":
+                results.append(_not_applicable(ident, no_exact))
+                continue
+            hit = verdicts.get(ident) if verdicts is not None and t == "exact" else None
+            result = hit or _run_one(ident, builder, t, graph)
+            if verdicts is not None and t == "exact" and hit is None:
+                verdicts.put(result)
+            results.append(result)
+    if verdicts is not None:
+        verdicts.save()
     return results
+
+
+def _not_applicable(ident, reason):
+    return Result(ident.key, ident.label, ident.statement, ident.kind, "exact", "n/a", ident.method, 0.0, reason,
+                  ident.erratum)
+
+
+class _Verdicts:
+    """Exact-tier results of one design in the disk cache (verdicts are deterministic functions
+    of the design signature and the engine fingerprint, both in the key; errors are not stored)."""
+
+    FIELDS = ("key", "label", "statement", "kind", "tier", "status", "method", "detail", "erratum")
+
+    def __init__(self, graph, use_printed):
+        from origami_sym.tensors import cache as disk
+
+        self.name = "verify-printed" if use_printed else "verify"
+        self.entry = disk.Entry.for_design(graph.design, graph.hessian_spec) if graph is not None else None
+        self.tower_fp = disk.tower_fingerprint(graph["mechanism"].tower) if self.entry is not None else None
+        stored = self.entry.read(self.name, self.tower_fp) if self.entry is not None else None
+        self.stored = stored if isinstance(stored, dict) else {}
+        self.new = {}
+        self.hits = 0
+
+    def get(self, ident):
+        rec = self.stored.get(ident.key)
+        want = {"key": ident.key, "label": ident.label, "statement": ident.statement, "kind": ident.kind,
+                "tier": "exact", "method": ident.method, "erratum": ident.erratum}
+        if not (isinstance(rec, dict) and set(rec) == set(self.FIELDS)
+                and all(rec[k] == v for k, v in want.items())
+                and rec["status"] in ("proved", "false", "n/a") and isinstance(rec["detail"], str)):
+            return None
+        start = time.perf_counter()
+        self.hits += 1
+        return Result(**{k: rec[k] for k in self.FIELDS}, seconds=time.perf_counter() - start, cached=True)
+
+    def put(self, result):
+        if result.status in ("proved", "false", "n/a"):
+            self.new[result.key] = {k: getattr(result, k) for k in self.FIELDS}
+
+    def save(self):
+        if self.entry is not None and self.new:
+            self.entry.write(self.name, self.tower_fp, {**self.stored, **self.new})
 
 
 def _run_one(ident, builder, tier, graph):

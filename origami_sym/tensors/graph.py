@@ -61,15 +61,11 @@ class DerivationGraph:
         self._values = {}
         self.derived = []  # names in the order they were derived in this process
         self.loaded = []  # names read from the disk cache
-        self._cache_key = None
+        self._disk = None
         if cache:
             from origami_sym.tensors import cache as disk
 
-            self._cache_key = disk.design_key(design, hessians)
-            stored = disk.load(self._cache_key)
-            if stored:
-                self._values = stored
-                self.loaded = list(stored)
+            self._disk = disk.Entry.for_design(design, hessians)  # None: no usable cache directory
 
     def get(self, name):
         if name not in self._values:
@@ -78,13 +74,31 @@ class DerivationGraph:
             spec = NODES[name]
             for dep in spec.deps:
                 self.get(dep)
-            self._values[name] = spec.compute(self)
-            self.derived.append(name)
-            if self._cache_key is not None:
-                from origami_sym.tensors import cache as disk
-
-                disk.store(self._cache_key, self._values)
+            value = self._load(name)
+            if value is None:
+                value = spec.compute(self)
+                self.derived.append(name)
+                self._store(name, value)
+            else:
+                self.loaded.append(name)
+            self._values[name] = value
         return self._values[name]
+
+    # the disk cache: nodes are stored as data and decoded into this graph's tower (the
+    # mechanism itself is rebuilt: it is cheap and it defines the tower the entries refer to)
+    def _load(self, name):
+        if self._disk is None or name == "mechanism":
+            return None
+        from origami_sym.tensors import cache as disk
+
+        return disk.load_node(self._disk, name, self.get("mechanism").tower)
+
+    def _store(self, name, value):
+        if self._disk is None or name == "mechanism":
+            return
+        from origami_sym.tensors import cache as disk
+
+        disk.store_node(self._disk, name, self.get("mechanism").tower, value)
 
     def __getitem__(self, name):
         return self.get(name)

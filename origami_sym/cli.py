@@ -309,10 +309,12 @@ def _cmd_verify(args):
     else:
         print(f"design: {design.label} {design.parameters}")
         print(f"{'identity':<28} {'label':<34} {'tier':<8} {'status':<7} {'time':>8}")
+        shown = set()  # a reason shared by many rows (no exact tier for this design) is printed once
         for r in results:
             print(f"{r.key:<28} {r.label[:34]:<34} {r.tier:<8} {r.status:<7} {r.seconds:8.3f}s")
-            if r.status != "proved":
+            if r.status != "proved" and r.detail not in shown:
                 print(f"    {r.detail}")
+                shown.add(r.detail)
         for r in printed:
             print(f"printed form of {r.erratum} ({r.key}, {r.tier}): {r.status}"
                   + ("  (the paper's formula as printed is wrong)" if r.status == "false" else ""))

@@ -43,6 +43,15 @@ def graph_cached(build):
     return wrapper
 
 
+def shared(g, name, build):
+    """An intermediate result several identities of one run use (e.g. eq:compBendEquiv on the unit
+    basis), built once per graph: canonical forms are unique, so sharing cannot change a verdict."""
+    store = g.__dict__.setdefault("_shared", {})
+    if name not in store:
+        store[name] = build()
+    return store[name]
+
+
 def svec(name):
     """The generic real 3-vector (name_1, name_2, name_3)."""
     return sp.Matrix(sp.symbols(f"{name}_1:4", real=True))

@@ -14,10 +14,10 @@ import functools
 
 import sympy as sp
 
-from origami_sym.algebra.tower_linalg import kernel_certificate, matmul, matrix_of, transpose
+from origami_sym.algebra.tower_linalg import kernel_certificate, matmul, transpose
 from origami_sym.identities.common import EXPAND as _EXPAND
 from origami_sym.identities.common import KERNEL as _KERNEL
-from origami_sym.identities.common import PANELS, free_symbols, graph_cached
+from origami_sym.identities.common import PANELS, free_symbols, graph_cached, shared
 from origami_sym.identities.common import TOWER as _TOWER
 from origami_sym.identities.common import svec as _svec
 from origami_sym.identities.registry import Residuals, identity
@@ -80,6 +80,22 @@ def micon1(m, z):
     wu, du, wv, dv = z[0:3], z[3], z[4:7], z[7]
     first = [a - b for a, b in zip(_ad(cross(wu, m.v), _sc(du, m.dv)), _ad(cross(wv, m.u), _sc(dv, m.du)))]
     return first + [dot(wu, m.dv) - dot(wv, m.du)]
+
+
+def _unit(T, j, n):
+    return [T.one() if q == j else T.zero() for q in range(n)]
+
+
+def comp_bend_columns(g):
+    """eq:compBendEquiv at the 12 unit vectors z = e_j (the columns of its matrix), shared per graph."""
+    m = g["mechanism"]
+    return shared(g, "compBendEquiv columns", lambda: [comp_bend_equiv(m, _unit(m.tower, j, 12)) for j in range(12)])
+
+
+def micon1_columns(g):
+    """eq:micon1 at the 8 unit vectors, shared per graph."""
+    m = g["mechanism"]
+    return shared(g, "micon1 columns", lambda: [micon1(m, _unit(m.tower, j, 8)) for j in range(8)])
 
 
 def gen_param_basis(g):
@@ -258,14 +274,14 @@ def _prop33_B_node(g):
     T, t = m.tower, m.t
     V = lambda i, j, k: dot(t[i - 1], cross(t[j - 1], t[k - 1]))
     rows = ((2, 2, (1, 2, 3), 0), (3, 1, (2, 3, 4), 1), (0, 3, (3, 1, 4), 2), (1, 0, (4, 2, 1), 3))
+    volumes = {ijk: V(*ijk) for _, _, ijk, _ in rows}
     items = []
-    for j in range(12):
-        z = [T.one() if q == j else T.zero() for q in range(12)]
-        E = comp_bend_equiv(m, z)
+    for j, E in enumerate(comp_bend_columns(g)):
+        z = _unit(T, j, 12)
         for tv, eq, ijk, k in rows:
             lhs = dot(t[tv], E[3 * eq:3 * eq + 3])
             Bz = sum((B[k][q] * z[q] for q in range(8)), T.zero())
-            items.append((f"basis {j}: t{tv + 1}.E{eq + 1}", lhs, V(*ijk) * (Bz - z[8 + k])))
+            items.append((f"basis {j}: t{tv + 1}.E{eq + 1}", lhs, volumes[ijk] * (Bz - z[8 + k])))
     return Residuals(items)
 
 
@@ -280,18 +296,20 @@ def _prop33_nec(g):
     items = []
     eq_crease = (0, 2, 1, 3)  # E1..E4 involve t1, t3, t2, t4
     signs = (-1, 1, 1, -1)
+    # (t_i' x t_i)/|t_i|^2 does not depend on the basis vector: built once
+    weights = {i: [x / dot(t[i], t[i]) for x in cross(dt[i], t[i])] for i in eq_crease}
+    columns = comp_bend_columns(g)
+    micon = micon1_columns(g)
     for j in range(12):
-        z = [T.one() if q == j else T.zero() for q in range(12)]
-        E = comp_bend_equiv(m, z)
+        E = columns[j]
         Ev = [E[3 * q:3 * q + 3] for q in range(4)]
         lhs = [(a - b) - (c - d) for a, b, c, d in zip(*Ev)]
-        mi = micon1(m, z[:8])
+        mi = micon[j] if j < 8 else [T.zero()] * 4  # micon1 does not involve kappa (z_8..z_11)
         for c in range(3):
             items.append((f"basis {j}: (E1 - E2) - (E3 - E4), component {c + 1}", lhs[c], -mi[c]))
         comb = T.zero()
         for q, s in zip(range(4), signs):
-            i = eq_crease[q]
-            comb = comb + s * dot(cross(dt[i], t[i]), Ev[q]) / dot(t[i], t[i])
+            comb = comb + s * dot(weights[eq_crease[q]], Ev[q])
         items.append((f"basis {j}: sum s_i (t_i' x t_i).E_i/|t_i|^2", comb, mi[3]))
     return Residuals(items)
 
@@ -301,8 +319,7 @@ def _prop33_nec(g):
           "with kappa = B z: kernel = span{(G e_a, B G e_a)}, G the eq:genParamOmega basis", "design", _KERNEL)
 @graph_cached
 def _prop33b(g):
-    m = g["mechanism"]
-    A = matrix_of(lambda z: comp_bend_equiv(m, z), 12, m.tower)
+    A = transpose(comp_bend_columns(g))
     return Residuals(kernel_certificate("compBendEquiv", A, bend_kernel(g)))
 
 
@@ -311,6 +328,4 @@ def _prop33b(g):
           "is spanned (injectively) by the images of (bend, twist, dth_u0, dth_v0)", "design", _KERNEL)
 @graph_cached
 def _remark34(g):
-    m = g["mechanism"]
-    M = matrix_of(lambda z: micon1(m, z), 8, m.tower)
-    return Residuals(kernel_certificate("micon1", M, gen_param_basis(g)))
+    return Residuals(kernel_certificate("micon1", transpose(micon1_columns(g)), gen_param_basis(g)))

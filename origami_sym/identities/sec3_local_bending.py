@@ -99,7 +99,12 @@ def micon1_columns(g):
 
 
 def gen_param_basis(g):
-    """eq:genParamOmega on the basis (bend kappa, twist tau, dth_u0, dth_v0) = unit vectors: 8 x 4."""
+    """eq:genParamOmega on the basis (bend kappa, twist tau, dth_u0, dth_v0) = unit vectors: 8 x 4
+    (shared per graph)."""
+    return shared(g, "genParamOmega basis", lambda: _gen_param_basis(g))
+
+
+def _gen_param_basis(g):
     m, A = g["mechanism"], g["A"]
     T = m.tower
     z, o = T.zero(), T.one()
@@ -116,10 +121,9 @@ def gen_param_basis(g):
 
 
 def bend_kernel(g):
-    """12 x 4: (z, kappa = B z) for z on the eq:genParamOmega basis."""
+    """12 x 4: (z, kappa = B z) for z on the eq:genParamOmega basis (shared per graph)."""
     G = gen_param_basis(g)
-    kap = matmul(g["B"], G)
-    return G + kap
+    return shared(g, "bend kernel", lambda: G + matmul(g["B"], G))
 
 
 # ---------------------------------------------------------------------------------

@@ -1,7 +1,10 @@
+import os
+
 import sympy as sp
 import pytest
 
 from origami_sym.designs import eggbox, miura, vectors
+from origami_sym.tensors import DerivationGraph
 
 R = sp.Rational
 
@@ -29,3 +32,31 @@ def generic():
 @pytest.fixture(scope="session", params=["miura", "eggbox", "generic"])
 def any_design(request, paper_miura, paper_eggbox, generic):
     return {"miura": paper_miura, "eggbox": paper_eggbox, "generic": generic}[request.param]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def private_cache(tmp_path_factory):
+    """`verify` on the command line caches verdicts by default: the suite uses its own cache
+    directory (mode 0700, created by pytest), never the user's ~/.cache/origami-sym."""
+    path = tmp_path_factory.mktemp("origami-sym-cache")
+    old = os.environ.get("ORIGAMI_SYM_CACHE")
+    os.environ["ORIGAMI_SYM_CACHE"] = str(path)
+    yield path
+    if old is None:
+        os.environ.pop("ORIGAMI_SYM_CACHE", None)
+    else:
+        os.environ["ORIGAMI_SYM_CACHE"] = old
+
+
+@pytest.fixture(scope="session")
+def graph_for():
+    """One exact DerivationGraph per design object for the whole session: the identity test files
+    read the same nodes (B, K_u0, Gamma, M, ...), which are derived once."""
+    graphs = {}
+
+    def get(design):
+        if id(design) not in graphs:
+            graphs[id(design)] = (design, DerivationGraph(design))  # keep the design alive: ids stay unique
+        return graphs[id(design)][1]
+
+    return get

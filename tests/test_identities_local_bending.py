@@ -175,11 +175,11 @@ def _num(x):
     return mpmath.mpf(sp.N(x, 70))
 
 
-def test_step5_first_order_angles_numeric(any_design):
+def test_step5_first_order_angles_numeric(any_design, graph_for):
     """psi_{k,a}/l -> s_k b kappa_k (b = |t_i^r -+ t_j^r| in closed form) for R^(l) = R_eff (I + l omega x),
     t^(l) = t(theta + l xi): the first-order angles do not see R_eff, omega, xi; eq:psiResult's sign is wrong
     for P1 and P3."""
-    g = DerivationGraph(any_design)
+    g = graph_for(any_design)
     kappa = _mpl(KAPPA)
     angles = _angles_fn(g["mechanism"], _theta(any_design), kappa)
     t = any_design.intrinsic_vectors
@@ -237,9 +237,9 @@ def test_step8_cell_energy_numeric(any_design):
     assert abs(limit - wrong) > mpmath.mpf("1e-3") * abs(expected)
 
 
-def test_stiffness_psd_rank_two_numeric(any_design):
+def test_stiffness_psd_rank_two_numeric(any_design, graph_for):
     """Numeric tier: K_u0, K_v0 symmetric with eigenvalues (+, +, 0, 0); stiffness_kernel spans the kernel."""
-    g = DerivationGraph(any_design)
+    g = graph_for(any_design)
     m = g["mechanism"]
     for frac in (0.2, 0.75):
         theta = _theta(any_design, frac)

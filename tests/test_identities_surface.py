@@ -23,7 +23,6 @@ from origami_sym.identities.registry import IDENTITIES
 from origami_sym.identities.runner import perturbed, selected
 from origami_sym.identities import sec5_surface_generic as SG
 from origami_sym.identities import sec5_surface as S
-from origami_sym.tensors import DerivationGraph
 
 DESIGN_KEYS = ["bending-twisting-modes", "curvatures-to-strains", "final-omega-param", "gauss-curvature",
                "surface-theory-algebraic", "surface-theory-pde", "gamma-equation-gauss", "ode-1d-reduction"]
@@ -103,9 +102,9 @@ def test_bending_twisting_printed_middle_is_false_structurally():
     assert [r.status for r in printed] == ["false", "false"]
 
 
-def test_printed_middle_is_exactly_minus_the_derived_one(designs):
+def test_printed_middle_is_exactly_minus_the_derived_one(designs, graph_for):
     """Not just 'different': u.(omega_u0 x e3) = +A (u'.u) kappa, the negative of II(u0~, u0~)."""
-    g = DerivationGraph(designs["generic"])
+    g = graph_for(designs["generic"])
     m = g["mechanism"]
     T = m.tower
     F, wu, _ = S._forms_for(m, (T.one(), T.const(2), T.const(3), T.const(-1)))  # kappa=1, tau=2, g=(3,-1)
@@ -119,15 +118,15 @@ def test_printed_middle_is_exactly_minus_the_derived_one(designs):
 
 # M(theta, g) -------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["miura", "eggbox", "generic"])
-def test_M_derived_from_compatibility_equals_graph_M(designs, name):
-    g = DerivationGraph(designs[name])
+def test_M_derived_from_compatibility_equals_graph_M(designs, name, graph_for):
+    g = graph_for(designs[name])
     Md, Mg = S.derived_M(g["mechanism"]), g["M"]
     assert all((Md[k][i][j] - Mg[k][i][j]).is_zero() for k in range(2) for i in range(2) for j in range(2))
 
 
 @pytest.mark.parametrize("name", ["eggbox", "generic"])
-def test_every_single_entry_change_of_M_is_detected(designs, name):
-    g = DerivationGraph(designs[name])
+def test_every_single_entry_change_of_M_is_detected(designs, name, graph_for):
+    g = graph_for(designs[name])
     m = g["mechanism"]
     M = g["M"]
     for k, i, j in [(k, i, j) for k in range(2) for i in range(2) for j in range(2)]:
@@ -136,11 +135,11 @@ def test_every_single_entry_change_of_M_is_detected(designs, name):
         assert any(not (lhs - rhs).is_zero() for _, lhs, rhs in S._pde_items(g, M=bad)), (k, i, j)
 
 
-def test_plausible_misprints_of_M_are_false(designs):
+def test_plausible_misprints_of_M_are_false(designs, graph_for):
     """Swapping the Gamma terms of M12 and M21, or flipping the sign of [e1.Gamma g](v.e2) in M12, breaks the
     identity. (Terms with u.e2 vanish in the gauge u || e1 of the exact mechanism; the structural
     identity surface-theory-pde-generic, with generic u, pins those.)"""
-    g = DerivationGraph(designs["generic"])
+    g = graph_for(designs["generic"])
     m, G, d = g["mechanism"], g["Gamma"], g["lattice_dots"]
     u, v = m.u, m.v
     M = g["M"]
@@ -185,7 +184,7 @@ def test_one_d_ansatz_needs_s_in_R2():
 
 # eq:dichotomy and eq:signGC (numeric tier, labelled) -------------------------------------
 @pytest.mark.parametrize("name, sign", [("miura", 1), ("eggbox", -1)])
-def test_dichotomy_sign_of_lambda_primes_numeric(designs, name, sign):
+def test_dichotomy_sign_of_lambda_primes_numeric(designs, name, sign, graph_for):
     """eq:dichotomy at 25 points of the interval (numeric, 50 digits): Miura lambda_u' lambda_v' > 0,
     Eggbox < 0; so by the proved sign-gauss-curvature pure bending has K < 0 (Miura) / K > 0 (Eggbox)."""
     import mpmath
@@ -193,7 +192,7 @@ def test_dichotomy_sign_of_lambda_primes_numeric(designs, name, sign):
     from origami_sym.algebra.numbers import _mpq
     from origami_sym.kinematics.interval import mechanism_interval
 
-    g = DerivationGraph(designs[name])
+    g = graph_for(designs[name])
     m = g["mechanism"]
     lu, lv, dlu, dlv = S.orthogonal_lambdas(m)
     iv = mechanism_interval(designs[name])

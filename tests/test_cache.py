@@ -212,3 +212,13 @@ def test_cli_no_cache_writes_nothing(cache_dir, capsys):
     assert cli.main(["verify", "eggbox(l=1, w=1, alpha=2*pi/3)"]) == 0
     out = capsys.readouterr().out
     assert "exact-tier verdicts read from the cache" in out.splitlines()[-1]
+
+
+def test_structural_verdicts_are_shared_by_all_designs(paper_miura, paper_eggbox, cache_dir):
+    """Structural identities do not depend on the design: proved once per engine, then read for any design."""
+    keys = ["lemma3.1-taylor", "step3-cofactor"]
+    first = verify(paper_miura, keys=keys, cache=True)
+    other = verify(paper_eggbox, keys=keys, cache=True)
+    assert [r.status for r in first] == [r.status for r in other] == ["proved", "proved"]
+    assert not any(r.cached for r in first) and all(r.cached for r in other)
+    assert (disk.cache_dir() / disk.engine_key() / "verify-structural.json").is_file()

@@ -93,7 +93,11 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
     if design is not None:
         surrogate = sampling_design(design) if no_exact else design
         graph = DerivationGraph(surrogate, hessians=hessians, cache=cache and not no_exact)
-    verdicts = _Verdicts(graph, use_printed) if cache and identities is None and not no_exact else None
+    use_cache = cache and identities is None
+    suffix = "-printed" if use_printed else ""
+    verdicts = {"design": _Verdicts.for_design(graph, "verify" + suffix) if use_cache and graph is not None
+                and not no_exact else None,
+                "structural": _Verdicts.structural("verify-structural" + suffix) if use_cache else None}
     results = []
     for ident in identities if identities is not None else selected(keys):
         if ident.kind == "design" and graph is None:
@@ -101,17 +105,19 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         builder = ident.printed if use_printed else ident.build
         if builder is None:
             continue
+        store = verdicts[ident.kind] if ident.kind in verdicts else None
         for t in tiers:
             if t == "exact" and no_exact and ident.kind == "design":
                 results.append(_not_applicable(ident, no_exact))
                 continue
-            hit = verdicts.get(ident) if verdicts is not None and t == "exact" else None
+            hit = store.get(ident) if store is not None and t == "exact" else None
             result = hit or _run_one(ident, builder, t, graph)
-            if verdicts is not None and t == "exact" and hit is None:
-                verdicts.put(result)
+            if store is not None and t == "exact" and hit is None:
+                store.put(result)
             results.append(result)
-    if verdicts is not None:
-        verdicts.save()
+    for store in verdicts.values():
+        if store is not None:
+            store.save()
     return results
 
 
@@ -121,21 +127,32 @@ def _not_applicable(ident, reason):
 
 
 class _Verdicts:
-    """Exact-tier results of one design in the disk cache (verdicts are deterministic functions
-    of the design signature and the engine fingerprint, both in the key; errors are not stored)."""
+    """Exact-tier results in the disk cache: per design (design identities) or per engine
+    (structural ones). Verdicts are deterministic functions of the design signature and the
+    engine fingerprint, both in the key; errors are not stored."""
 
     FIELDS = ("key", "label", "statement", "kind", "tier", "status", "method", "detail", "erratum")
 
-    def __init__(self, graph, use_printed):
-        from origami_sym.tensors import cache as disk
-
-        self.name = "verify-printed" if use_printed else "verify"
-        self.entry = disk.Entry.for_design(graph.design, graph.hessian_spec) if graph is not None else None
-        self.tower_fp = disk.tower_fingerprint(graph["mechanism"].tower) if self.entry is not None else None
-        stored = self.entry.read(self.name, self.tower_fp) if self.entry is not None else None
+    def __init__(self, entry, name, tower_fp):
+        self.entry, self.name, self.tower_fp = entry, name, tower_fp
+        stored = entry.read(name, tower_fp) if entry is not None else None
         self.stored = stored if isinstance(stored, dict) else {}
         self.new = {}
-        self.hits = 0
+
+    @classmethod
+    def for_design(cls, graph, name):
+        from origami_sym.tensors import cache as disk
+
+        entry = disk.Entry.for_design(graph.design, graph.hessian_spec)
+        return cls(entry, name, disk.tower_fingerprint(graph["mechanism"].tower) if entry is not None else None)
+
+    @classmethod
+    def structural(cls, name):
+        """Structural identities do not depend on the design: one entry per engine, shared by all designs."""
+        from origami_sym.tensors import cache as disk
+
+        entry = disk.Entry(disk.engine_key())
+        return cls(entry if entry.dir is not None else None, name, "structural")
 
     def get(self, ident):
         rec = self.stored.get(ident.key)
@@ -146,7 +163,6 @@ class _Verdicts:
                 and rec["status"] in ("proved", "false", "n/a") and isinstance(rec["detail"], str)):
             return None
         start = time.perf_counter()
-        self.hits += 1
         return Result(**{k: rec[k] for k in self.FIELDS}, seconds=time.perf_counter() - start, cached=True)
 
     def put(self, result):

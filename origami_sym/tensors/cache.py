@@ -98,6 +98,11 @@ def design_key(design, hessians) -> str:
     return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()
 
 
+def engine_key() -> str:
+    """The key of entries that depend on the engine only (verdicts of structural identities)."""
+    return hashlib.sha256(("structural\x1f" + engine_fingerprint()).encode()).hexdigest()
+
+
 def tower_fingerprint(tower) -> str:
     """A hash of the tower's levels (name, kind, sign, radicand): stored elements refer to
     levels by number, so they are only meaningful in an identical tower."""

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from origami_sym.algebra.numbers import to_tower
-from origami_sym.kinematics.exact import ExactMechanism, cross, dot, sub
+from origami_sym.kinematics.exact import ExactMechanism, cross, dot
 from origami_sym.tensors import bending
 
 
@@ -138,10 +138,12 @@ def _B(g):
     t, dt, T = m.t, m.dt, m.tower
     z = T.zero()
     V = lambda i, j, k: dot(t[i - 1], cross(t[j - 1], t[k - 1]))
-    r1 = [x / V(1, 2, 3) for x in cross(t[1], t[2])] + [dot(t[2], dt[1]) / V(1, 2, 3)] + [z] * 4
-    r2 = [z] * 4 + [x / V(2, 3, 4) for x in cross(t[2], t[3])] + [dot(dt[2], t[3]) / V(2, 3, 4)]
-    r3 = [x / V(3, 1, 4) for x in cross(t[3], t[0])] + [dot(t[0], dt[3]) / V(3, 1, 4)] + [z] * 4
-    r4 = [z] * 4 + [x / V(4, 2, 1) for x in cross(t[0], t[1])] + [dot(dt[0], t[1]) / V(4, 2, 1)]
+    # one inverse per row (a tower inverse costs a norm per level; the rows share their V)
+    i1, i2, i3, i4 = (V(*ijk).inverse() for ijk in ((1, 2, 3), (2, 3, 4), (3, 1, 4), (4, 2, 1)))
+    r1 = [x * i1 for x in cross(t[1], t[2])] + [dot(t[2], dt[1]) * i1] + [z] * 4
+    r2 = [z] * 4 + [x * i2 for x in cross(t[2], t[3])] + [dot(dt[2], t[3]) * i2]
+    r3 = [x * i3 for x in cross(t[3], t[0])] + [dot(t[0], dt[3]) * i3] + [z] * 4
+    r4 = [z] * 4 + [x * i4 for x in cross(t[0], t[1])] + [dot(dt[0], t[1]) * i4]
     return [r1, r2, r3, r4]
 
 
@@ -263,7 +265,12 @@ def _stiffness(g, pairs):
     for k in pairs:
         a, V = vecs[k]
         inv = (V * V).inverse()
-        terms[k] = [[inv * a[i] * a[j] for j in range(4)] for i in range(4)]
+        scaled = [inv * x for x in a]
+        P = [[None] * 4 for _ in range(4)]
+        for i in range(4):  # symmetric: each entry once (canonical forms make P[j][i] identical)
+            for j in range(i, 4):
+                P[i][j] = P[j][i] = scaled[i] * a[j]
+        terms[k] = P
     return Stiffness(terms, {k: g["b"][k - 1] for k in pairs})
 
 

@@ -87,6 +87,7 @@ def test_structural_identities(structural_results):
     _check(structural_results, STRUCTURAL)
 
 
+@pytest.mark.slow
 def test_design_identities(design_results):
     _check(design_results, DESIGN)
 

@@ -48,6 +48,7 @@ def test_all_surface_identities_are_listed():
     assert mine == set(DESIGN_KEYS + ORTHOGONAL_KEYS + STRUCTURAL_KEYS)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["miura", "eggbox", "generic"])
 def test_design_identities_proved_in_both_tiers(designs, name):
     keys = _keys_for(name)
@@ -69,6 +70,7 @@ def test_orthogonal_identities_refuse_a_non_orthogonal_design(designs):
     assert results and all(r.status == "n/a" and "lattice" in r.detail for r in results)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["miura", "eggbox", "generic"])
 def test_perturbed_design_identities_are_false_in_every_tier(designs, name):
     idents = [perturbed(IDENTITIES[k]) for k in _keys_for(name)]

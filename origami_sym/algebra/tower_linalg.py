@@ -77,6 +77,41 @@ def pivots(A):
     return prow, pcol
 
 
+def size(x):
+    """A cost measure of a tower element: leaves of its binary tree weighted by their degrees."""
+    if x.k == 0:
+        return 0 if x.a.is_zero() else 1 + x.a.num.degree() + x.a.den.degree()
+    return size(x.a) + size(x.b)
+
+
+def cheap_pivots(A):
+    """(pivot rows, pivot columns) of exact Gaussian elimination that prefers cheap pivots: columns
+    by increasing fill (number of nonzeros, then total size), in each the smallest nonzero entry.
+    Any maximal set of pivots certifies the rank; small ones keep the minor and its inverse small."""
+    M = [row[:] for row in A]
+    m, n = len(M), len(M[0])
+    order = sorted(range(n), key=lambda c: (sum(not M[i][c].is_zero() for i in range(m)),
+                                            sum(size(M[i][c]) for i in range(m)), c))
+    free = list(range(m))
+    prow, pcol = [], []
+    for c in order:
+        candidates = [i for i in free if not M[i][c].is_zero()]
+        if not candidates:
+            continue
+        p = min(candidates, key=lambda i: (size(M[i][c]), i))
+        free.remove(p)
+        inv = M[p][c].inverse()
+        for i in free:
+            if not M[i][c].is_zero():
+                f = M[i][c] * inv
+                M[i] = [a if b.is_zero() else a - f * b for a, b in zip(M[i], M[p])]
+        prow.append(p)
+        pcol.append(c)
+        if not free:
+            break
+    return prow, pcol
+
+
 def inverse(M):
     """Gauss-Jordan inverse of a square matrix of tower elements (raises if singular)."""
     n = len(M)
@@ -99,7 +134,7 @@ def inverse(M):
 def _minor_inverse_items(name, A, r):
     """Residuals X A[R][C] = I for an r x r minor found by elimination, or a false rank residual."""
     T = A[0][0].tower
-    prow, pcol = pivots(A)
+    prow, pcol = cheap_pivots(A)
     if len(prow) < r:
         return [(f"{name}: rank", T.const(len(prow)), T.const(r))]
     prow, pcol = prow[:r], pcol[:r]

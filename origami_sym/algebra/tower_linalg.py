@@ -118,9 +118,11 @@ def inverse(M):
     T = M[0][0].tower
     A = [row[:] + [T.one() if i == j else T.zero() for j in range(n)] for i, row in enumerate(M)]
     for c in range(n):
-        p = next((i for i in range(c, n) if not A[i][c].is_zero()), None)
-        if p is None:
+        # the smallest nonzero pivot (the inverse is unique; small pivots keep the rows small)
+        candidates = [i for i in range(c, n) if not A[i][c].is_zero()]
+        if not candidates:
             raise ZeroDivisionError("singular minor")
+        p = min(candidates, key=lambda i: (size(A[i][c]), i))
         A[c], A[p] = A[p], A[c]
         inv = A[c][c].inverse()
         A[c] = [x if x.is_zero() else x * inv for x in A[c]]

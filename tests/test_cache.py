@@ -18,6 +18,7 @@ from origami_sym.identities import verify
 from origami_sym.tensors import DerivationGraph, NODES
 from origami_sym.tensors import cache as disk
 from origami_sym.tensors import serial
+from origami_sym.tensors.graph import Stiffness
 from origami_sym.tensors.evaluate import node_value
 
 PACKAGE = pathlib.Path(origami_sym.__file__).parent
@@ -55,7 +56,7 @@ def test_every_node_round_trips_through_the_data_format(paper_eggbox):
         if name in ("mechanism", "KK"):  # the mechanism is rebuilt, never stored; KK is slow to derive
             continue
         value = g[name]
-        back = serial.decode(json.loads(json.dumps(serial.encode(value))), tower)
+        back = serial.decode(json.loads(json.dumps(serial.encode(value))), tower, Stiffness)
         assert _same(value, back), name
 
 

@@ -33,7 +33,6 @@ import sys
 import tempfile
 from functools import lru_cache
 
-import origami_sym
 from origami_sym.tensors import serial
 
 FORMAT = "origami-sym-cache/2"
@@ -75,10 +74,14 @@ def _safe_dir(path: pathlib.Path, create: bool) -> bool:
     return True
 
 
+PACKAGE_ROOT = pathlib.Path(__file__).resolve().parents[1]  # origami_sym/ (not imported: layers point down)
+
+
 @lru_cache(maxsize=1)
 def engine_fingerprint() -> str:
-    root = pathlib.Path(origami_sym.__file__).parent
-    h = hashlib.sha256(origami_sym.__version__.encode())
+    """SHA-256 over the package's source files (names and bytes; the version lives in __init__.py)."""
+    root = PACKAGE_ROOT
+    h = hashlib.sha256(FORMAT.encode())
     for path in sorted(root.rglob("*.py")):
         h.update(str(path.relative_to(root)).encode())
         h.update(path.read_bytes())
@@ -188,14 +191,14 @@ def _canonical(payload) -> bytes:
 
 
 # graph nodes ------------------------------------------------------------------------
-def load_node(entry: Entry, name: str, tower):
-    """A cached node value decoded into ``tower``, or None."""
+def load_node(entry: Entry, name: str, tower, stiffness=None):
+    """A cached node value decoded into ``tower`` (``stiffness``: the class of "K" entries), or None."""
     fp = tower_fingerprint(tower)
     payload = entry.read(f"node-{name}", fp)
     if payload is None:
         return None
     try:
-        return serial.decode(payload, tower)
+        return serial.decode(payload, tower, stiffness)
     except (serial.SerialError, RecursionError, TypeError, ValueError):
         entry.discard(f"node-{name}")
         return None

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from origami_sym.algebra.numbers import to_tower
-from origami_sym.kinematics.exact import ExactMechanism, cross, dot
+from origami_sym.kinematics.exact import ExactMechanism, cross, dot, sub
 from origami_sym.tensors import bending
 
 
@@ -91,7 +91,7 @@ class DerivationGraph:
             return None
         from origami_sym.tensors import cache as disk
 
-        return disk.load_node(self._disk, name, self.get("mechanism").tower)
+        return disk.load_node(self._disk, name, self.get("mechanism").tower, Stiffness)
 
     def _store(self, name, value):
         if self._disk is None or name == "mechanism":

@@ -8,7 +8,8 @@ text):
   (lowest degree first); it must be in canonical form (den monic, gcd(num, den) = 1);
 * ``["E", k, a, b]``: ``a + b r_k`` with a, b from below level k, ``b != 0``;
 * ``["L", [...]]`` / ``["T", [...]]`` lists / tuples, ``["D", {...}]`` dicts with string keys;
-* ``["K", {k: terms}, {k: number}]`` a :class:`~origami_sym.tensors.graph.Stiffness`;
+* ``["K", {k: terms}, {k: number}]`` a :class:`~origami_sym.tensors.graph.Stiffness`
+  (the class is passed in by the caller);
 * ``["S", text]``: an exact SymPy number as ``srepr`` text, read back by :func:`parse_srepr`,
   a whitelist walk of the Python syntax tree (Integer, Rational, Add, Mul, Pow and the
   constants pi, E, I; nothing is evaluated).
@@ -41,15 +42,18 @@ def _coeffs(poly):
     return [[str(c.p), str(c.q)] for c in poly.coeffs()]
 
 
+def _is_stiffness(value):
+    # duck-typed: importing tensors.graph here would close the cycle graph -> cache -> serial -> graph
+    return isinstance(getattr(value, "terms", None), dict) and isinstance(getattr(value, "moduli", None), dict)
+
+
 def encode(value):
     """JSON-ready tagged form of a derived value; raises TypeError for anything else."""
-    from origami_sym.tensors.graph import Stiffness
-
     if isinstance(value, Elem):
         if value.k == 0:
             return ["Q", _coeffs(value.a.num), _coeffs(value.a.den)]
         return ["E", value.k, encode(value.a), encode(value.b)]
-    if isinstance(value, Stiffness):
+    if _is_stiffness(value):
         return ["K", {str(k): encode(v) for k, v in value.terms.items()},
                 {str(k): encode(v) for k, v in value.moduli.items()}]
     if isinstance(value, tuple):
@@ -97,10 +101,9 @@ def _ratfunc(num, den):
     return canonical
 
 
-def decode(obj, tower):
-    """The value encoded by :func:`encode`, as elements of ``tower`` (validated)."""
-    from origami_sym.tensors.graph import Stiffness
-
+def decode(obj, tower, stiffness=None):
+    """The value encoded by :func:`encode`, as elements of ``tower`` (validated); ``stiffness``
+    is the class that "K" entries become (``tensors.graph.Stiffness``; without it they are refused)."""
     if not isinstance(obj, list) or not obj or not isinstance(obj[0], str):
         raise SerialError("malformed entry")
     tag = obj[0]
@@ -110,19 +113,20 @@ def decode(obj, tower):
         k = obj[1]
         if not isinstance(k, int) or isinstance(k, bool) or not 1 <= k <= len(tower.levels):
             raise SerialError(f"tower level {k!r} out of range")
-        a, b = decode(obj[2], tower), decode(obj[3], tower)
+        a, b = decode(obj[2], tower, stiffness), decode(obj[3], tower, stiffness)
         if not (isinstance(a, Elem) and isinstance(b, Elem)) or a.k >= k or b.k >= k or b.is_zero():
             raise SerialError("level element not in canonical form")
         return Elem(tower, k, a, b)
     if tag in ("L", "T") and len(obj) == 2 and isinstance(obj[1], list):
-        items = [decode(x, tower) for x in obj[1]]
+        items = [decode(x, tower, stiffness) for x in obj[1]]
         return items if tag == "L" else tuple(items)
     if tag == "D" and len(obj) == 2 and isinstance(obj[1], dict):
-        return {k: decode(v, tower) for k, v in obj[1].items()}
-    if tag == "K" and len(obj) == 3 and isinstance(obj[1], dict) and isinstance(obj[2], dict):
+        return {k: decode(v, tower, stiffness) for k, v in obj[1].items()}
+    if tag == "K" and stiffness is not None and len(obj) == 3 and isinstance(obj[1], dict) \
+            and isinstance(obj[2], dict):
         if set(obj[1]) != set(obj[2]) or not all(k in ("1", "2", "3", "4") for k in obj[1]):
             raise SerialError("stiffness terms and moduli disagree")
-        return Stiffness({int(k): decode(v, tower) for k, v in obj[1].items()},
+        return stiffness({int(k): decode(v, tower) for k, v in obj[1].items()},
                          {int(k): decode(v, tower) for k, v in obj[2].items()})
     if tag == "S" and len(obj) == 2 and isinstance(obj[1], str):
         return parse_srepr(obj[1])

@@ -66,6 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
     vf.add_argument("--json", action="store_true")
     vf.add_argument("--printed", action="store_true",
                     help="also evaluate the paper's printed forms of the errata (expected: false)")
+    vf.add_argument("--no-cache", action="store_true",
+                    help="recompute everything: neither read nor write the cache ($ORIGAMI_SYM_CACHE, "
+                         "default ~/.cache/origami-sym) of exact-tier verdicts and derived nodes")
 
     from origami_sym.surface.cli import add_soft_mode_parser
 
@@ -286,18 +289,20 @@ def _cmd_verify(args):
     from origami_sym.identities import verify
 
     design = parse_design(args.design)
-    results = verify(design, tier=args.tier)
-    printed = verify(design, tier=args.tier, use_printed=True) if args.printed else []
+    results = verify(design, tier=args.tier, cache=not args.no_cache)
+    printed = verify(design, tier=args.tier, use_printed=True, cache=not args.no_cache) if args.printed else []
     if args.json:
         print(json.dumps({"design": design_summary(design), "results": [r.as_dict() for r in results],
                           "printed_forms": [r.as_dict() for r in printed]}, indent=1))
     else:
         print(f"design: {design.label} {design.parameters}")
         print(f"{'identity':<28} {'label':<34} {'tier':<8} {'status':<7} {'time':>8}")
+        shown = set()  # a reason shared by many rows (no exact tier for this design) is printed once
         for r in results:
             print(f"{r.key:<28} {r.label[:34]:<34} {r.tier:<8} {r.status:<7} {r.seconds:8.3f}s")
-            if r.status != "proved":
+            if r.status != "proved" and r.detail not in shown:
                 print(f"    {r.detail}")
+                shown.add(r.detail)
         for r in printed:
             print(f"printed form of {r.erratum} ({r.key}, {r.tier}): {r.status}"
                   + ("  (the paper's formula as printed is wrong)" if r.status == "false" else ""))
@@ -305,6 +310,9 @@ def _cmd_verify(args):
         n_ok = sum(r.status == "proved" for r in results)
         n_na = sum(r.status == "n/a" for r in results)
         print(f"{n_ok}/{len(results) - n_na} proved in {total:.2f} s" + (f" ({n_na} not applicable)" if n_na else ""))
+        n_cached = sum(r.cached for r in results)
+        if n_cached:
+            print(f"{n_cached} exact-tier verdicts read from the cache (same engine, same design); --no-cache re-proves")
     return 0 if all(r.status in ("proved", "n/a") for r in results) else 1
 
 

@@ -28,21 +28,23 @@ class Result:
     seconds: float
     detail: str = ""
     erratum: str | None = None
+    cached: bool = False  # read from the disk cache (not part of the report: the verdict is the same)
 
     def as_dict(self):
-        return dict(self.__dict__)
+        return {k: v for k, v in self.__dict__.items() if k != "cached"}
+
+
+# the identity modules in registry order (the order of `verify` output): importing one
+# registers its identities
+MODULES = ("kinematics", "sec3_local_bending", "sec4_moduli", "sec5_surface", "appendix_c",
+           "sec5_surface_generic", "energy")
 
 
 def _load_all():
-    # importing the modules registers their identities
-    from origami_sym.identities import kinematics  # noqa: F401
+    import importlib
 
-    for name in ("local_bending", "surface", "energy"):
-        try:
-            __import__(f"origami_sym.identities.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"origami_sym.identities.{name}":
-                raise
+    for name in MODULES:
+        importlib.import_module(f"origami_sym.identities.{name}")
 
 
 def selected(keys=None):
@@ -73,14 +75,29 @@ def _scale(x, factor):
     return x * factor + (factor - 1) * (x.tower.one() if x.is_zero() else x.tower.zero())
 
 
-def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False):
-    """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all."""
+def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False, cache=False):
+    """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all.
+
+    Designs without an exact tier (float or non-constructible entries, see
+    :mod:`origami_sym.identities.applicability`) get "n/a" exact results with the reason
+    and a sampled tier on their exact surrogate. ``cache=True`` reads and writes exact-tier
+    verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`)."""
+    from origami_sym.identities.applicability import exact_tier_reason, sampling_design
     from origami_sym.tensors import DerivationGraph
 
     tiers = ("exact", "sampled") if tier == "all" else (tier,)
-    graph = DerivationGraph(design, hessians=hessians) if design is not None else None
-    if graph is not None and "exact" in tiers:
-        design.require_exact("exact verification")
+    if tier not in ("exact", "sampled", "all"):
+        raise ValueError(f"tier must be exact, sampled or all, got {tier!r}")
+    no_exact = exact_tier_reason(design) if design is not None else None
+    graph = None
+    if design is not None:
+        surrogate = sampling_design(design) if no_exact else design
+        graph = DerivationGraph(surrogate, hessians=hessians, cache=cache and not no_exact)
+    use_cache = cache and identities is None
+    suffix = "-printed" if use_printed else ""
+    verdicts = {"design": _Verdicts.for_design(graph, "verify" + suffix) if use_cache and graph is not None
+                and not no_exact else None,
+                "structural": _Verdicts.structural("verify-structural" + suffix) if use_cache else None}
     results = []
     for ident in identities if identities is not None else selected(keys):
         if ident.kind == "design" and graph is None:
@@ -88,9 +105,73 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         builder = ident.printed if use_printed else ident.build
         if builder is None:
             continue
+        store = verdicts[ident.kind] if ident.kind in verdicts else None
         for t in tiers:
-            results.append(_run_one(ident, builder, t, graph))
+            if t == "exact" and no_exact and ident.kind == "design":
+                results.append(_not_applicable(ident, no_exact))
+                continue
+            hit = store.get(ident) if store is not None and t == "exact" else None
+            result = hit or _run_one(ident, builder, t, graph)
+            if store is not None and t == "exact" and hit is None:
+                store.put(result)
+            results.append(result)
+    for store in verdicts.values():
+        if store is not None:
+            store.save()
     return results
+
+
+def _not_applicable(ident, reason):
+    return Result(ident.key, ident.label, ident.statement, ident.kind, "exact", "n/a", ident.method, 0.0, reason,
+                  ident.erratum)
+
+
+class _Verdicts:
+    """Exact-tier results in the disk cache: per design (design identities) or per engine
+    (structural ones). Verdicts are deterministic functions of the design signature and the
+    engine fingerprint, both in the key; errors are not stored."""
+
+    FIELDS = ("key", "label", "statement", "kind", "tier", "status", "method", "detail", "erratum")
+
+    def __init__(self, entry, name, tower_fp):
+        self.entry, self.name, self.tower_fp = entry, name, tower_fp
+        stored = entry.read(name, tower_fp) if entry is not None else None
+        self.stored = stored if isinstance(stored, dict) else {}
+        self.new = {}
+
+    @classmethod
+    def for_design(cls, graph, name):
+        from origami_sym.tensors import cache as disk
+
+        entry = disk.Entry.for_design(graph.design, graph.hessian_spec)
+        return cls(entry, name, disk.tower_fingerprint(graph["mechanism"].tower) if entry is not None else None)
+
+    @classmethod
+    def structural(cls, name):
+        """Structural identities do not depend on the design: one entry per engine, shared by all designs."""
+        from origami_sym.tensors import cache as disk
+
+        entry = disk.Entry(disk.engine_key())
+        return cls(entry if entry.dir is not None else None, name, "structural")
+
+    def get(self, ident):
+        rec = self.stored.get(ident.key)
+        want = {"key": ident.key, "label": ident.label, "statement": ident.statement, "kind": ident.kind,
+                "tier": "exact", "method": ident.method, "erratum": ident.erratum}
+        if not (isinstance(rec, dict) and set(rec) == set(self.FIELDS)
+                and all(rec[k] == v for k, v in want.items())
+                and rec["status"] in ("proved", "false", "n/a") and isinstance(rec["detail"], str)):
+            return None
+        start = time.perf_counter()
+        return Result(**{k: rec[k] for k in self.FIELDS}, seconds=time.perf_counter() - start, cached=True)
+
+    def put(self, result):
+        if result.status in ("proved", "false", "n/a"):
+            self.new[result.key] = {k: getattr(result, k) for k in self.FIELDS}
+
+    def save(self):
+        if self.entry is not None and self.new:
+            self.entry.write(self.name, self.tower_fp, {**self.stored, **self.new})
 
 
 def _run_one(ident, builder, tier, graph):

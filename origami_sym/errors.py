@@ -25,7 +25,17 @@ class DesignError(OrigamiSymError, ValueError):
 
 
 class InexactDesignError(OrigamiSymError):
-    """Exact verification was requested for a design with floating-point entries."""
+    """The exact tier (quadratic tower) does not apply to a design: floating-point entries,
+    non-constructible entries, or more square roots than the tower cap. Numeric commands
+    never raise it; they take the numeric path instead."""
+
+
+class NonConstructibleError(InexactDesignError):
+    """An exact entry is not a constructible number (e.g. cos(1/2), 2**(1/3))."""
+
+
+class TowerDepthError(InexactDesignError):
+    """The design needs more distinct square roots than the exact tower allows."""
 
 
 class ParseError(OrigamiSymError, ValueError):

@@ -3,32 +3,20 @@
 Exact verification covers designs whose entries are *constructible* numbers:
 integers, rationals, nested square roots, and cos/sin of angles SymPy can write
 with square roots (pi/3, pi/5, pi/12, acos of a rational inside cos/sin, ...).
-Anything else is refused with a message saying which entry is the problem.
+Anything else is refused (:class:`NonConstructibleError`) with a message saying which
+entry is the problem; only the exact tier needs this, numeric commands do not.
 """
 
 from __future__ import annotations
 
-import mpmath
 import sympy as sp
 
-from origami_sym.errors import InexactDesignError
+from origami_sym.algebra.evaluate import mpq as _mpq  # noqa: F401  (re-exported for callers)
+from origami_sym.algebra.evaluate import numeric_sign
 from origami_sym.algebra.tower import Elem, Tower
+from origami_sym.errors import InexactDesignError, NonConstructibleError
 
-_DPS = 60
-
-
-def numeric_sign(elem: Elem, s=0) -> int:
-    """Sign of an element's value at ``s`` (50+ digits); raises if it is ~0."""
-    with mpmath.workdps(_DPS):
-        radicals = elem.tower.radical_values(mpmath.mpf(s), _mpq, mpmath.sqrt)
-        value = elem.evaluate(mpmath.mpf(s), radicals, _mpq)
-        if abs(value) < mpmath.mpf(10) ** (-40):
-            raise ArithmeticError("cannot fix the sign of a radical that vanishes at the reference point")
-        return 1 if value > 0 else -1
-
-
-def _mpq(c):
-    return mpmath.mpf(int(c.p)) / int(c.q)
+__all__ = ["is_constructible", "numeric_sign", "to_tower"]
 
 
 def to_tower(expr, tower: Tower, where: str = "entry") -> Elem:
@@ -65,25 +53,40 @@ def _convert_uncached(expr, tower, where):
         base, exp = expr.args
         if exp.is_Integer:
             return _convert(base, tower, where) ** int(exp)
-        if exp.is_Rational and exp.q == 2:
-            root = _sqrt_const(_convert(base, tower, where), tower, base, where)
+        q = int(exp.q) if exp.is_Rational else 0
+        if q > 1 and q & (q - 1) == 0:  # x**(p/2**k): k nested square roots (2**(1/4) = sqrt(sqrt(2)))
+            root = _convert(base, tower, where)
+            while q > 1:
+                root = _sqrt_const(root, tower, where)
+                q //= 2
             return root ** int(exp.p)
     if isinstance(expr, (sp.cos, sp.sin, sp.tan)):
         rewritten = expr.rewrite(sp.sqrt)
         if rewritten != expr and not rewritten.has(sp.cos, sp.sin, sp.tan):
             return _convert(rewritten, tower, where)
-    raise InexactDesignError(
-        f"{where} {expr} is not a constructible number (nested square roots of rationals); "
-        "exact verification supports integers, rationals, square roots and trig values SymPy "
-        "can write with square roots; use the sampled tier for this design"
+    raise NonConstructibleError(
+        f"{where} {_short(expr)} is not a constructible number: the exact tower holds integers, "
+        "rationals, (nested) square roots and trig values SymPy can write with square roots"
     )
 
 
-def _sqrt_const(D: Elem, tower: Tower, base_expr, where) -> Elem:
+def _short(expr, limit=80):
+    text = sp.sstr(expr)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+def _sqrt_const(D: Elem, tower: Tower, where) -> Elem:
     if D.depends_on_s():
         raise AssertionError("design constants do not depend on theta")
-    with mpmath.workdps(_DPS):
-        value = sp.N(base_expr, _DPS)
-    if value < 0:
-        raise InexactDesignError(f"{where}: square root of the negative number {base_expr}")
+    if not D.is_zero() and numeric_sign(D) < 0:
+        raise NonConstructibleError(f"{where}: square root of the negative number {_short(D.to_sympy())}")
     return tower.sqrt(D, name=f"c{len(tower.levels) + 1}", kind="constant", sign_at=numeric_sign)
+
+
+def is_constructible(expr) -> bool:
+    """Whether an exact real number converts into a quadratic tower within the depth cap."""
+    try:
+        to_tower(expr, Tower())
+    except InexactDesignError:
+        return False
+    return True

@@ -20,9 +20,16 @@ from dataclasses import dataclass, field
 import flint
 import sympy as sp
 
+from origami_sym.algebra.evaluate import numeric_sign
 from origami_sym.algebra.ratfunc import RatFunc
+from origami_sym.errors import TowerDepthError
 
 S = sp.Symbol("s", real=True)
+
+# Each constant square root doubles the degree of every later quantity (the norms down to
+# Q(s) grow ~3-4x per root; eight distinct roots of one design took 100 s). Past this many
+# constant levels the exact tier refuses and numeric commands take the numeric path.
+MAX_CONSTANT_LEVELS = 6
 
 
 @dataclass
@@ -82,6 +89,12 @@ class Tower:
         if root is not None:
             sgn = sign_at(root) if sign_at else 1
             return root if sgn > 0 else -root
+        if kind == "constant" and sum(lv.kind == "constant" for lv in self.levels) >= MAX_CONSTANT_LEVELS:
+            raise TowerDepthError(
+                f"the design needs more than {MAX_CONSTANT_LEVELS} distinct square roots of constants "
+                f"(adjoining sqrt({sp.sstr(D.to_sympy())[:60]})); the exact tower is capped at "
+                f"{MAX_CONSTANT_LEVELS} because its size grows about 4x per root"
+            )
         level = Level(name=name, D=D, sign=1, kind=kind)
         self.levels.append(level)
         k = len(self.levels)
@@ -105,8 +118,6 @@ class Tower:
         for half in ((D.a + n) / 2, (D.a - n) / 2):
             if half.is_zero():
                 continue
-            from origami_sym.algebra.numbers import numeric_sign
-
             if numeric_sign(half) > 0:
                 p = self.sqrt(half, name, "constant", sign_at)
                 return p + D.b / (2 * p) * Elem(self, D.k, self.zero(), self.one())

@@ -2,12 +2,15 @@
 
 The rotation chosen is the unique Q in SO(3) with Q u0 = |u0| e1 and
 Q (u0 x v0) = |u0 x v0| e3: u0 points along +e1, v0 lies in the upper half of
-the e1-e2 plane. Exact entries are computed in the quadratic tower, so the
-output is in a canonical radical form (float entries are rotated in floats).
+the e1-e2 plane. Exact constructible entries are computed in the quadratic
+tower, so the output is in a canonical radical form. Every other input (floats,
+exact entries the tower cannot hold) is rotated in mpmath (:func:`rotate_numeric`):
+SymPy arithmetic on such trees swells without bound.
 """
 
 from __future__ import annotations
 
+import mpmath
 import sympy as sp
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
@@ -33,30 +36,32 @@ def _cross(a, b):
 
 def to_bravais_frame(t_r):
     """The four vectors rotated by the rotation Q of the module docstring."""
-    exact = not any(sp.sympify(x).has(sp.Float) for t in t_r for x in t)
-    if exact:
-        T = Tower()
-        ts = [[to_tower(x, T) for x in t] for t in t_r]
-        sqrt = lambda x, name: T.sqrt(x, name, "constant", numeric_sign)
-        is_zero = lambda x: x.is_zero()
-    else:
-        ts = [[sp.sympify(x) for x in t] for t in t_r]
-        sqrt = lambda x, name: sp.sqrt(x)
-        is_zero = lambda x: abs(float(x)) < 1e-300
+    """(Exact constructible entries only; see :func:`rotate_numeric` for the others.)"""
+    T = Tower()
+    ts = [[to_tower(x, T) for x in t] for t in t_r]
+    rotated = _rotate(ts, lambda x: T.sqrt(x, "c", "constant", numeric_sign), lambda x, ref: x.is_zero())
+    return tuple(sp.Matrix([sp.expand(x.to_sympy()) for x in t]) for t in rotated)
+
+
+def rotate_numeric(t_r):
+    """The rotation of :func:`to_bravais_frame` for mpf vectors (the working precision)."""
+    def is_zero(x, ref):
+        return abs(x) <= mpmath.mpf(2) ** (20 - mpmath.mp.prec) * abs(ref)
+
+    return _rotate([list(t) for t in t_r], mpmath.sqrt, is_zero)
+
+
+def _rotate(ts, sqrt, is_zero):
     u0 = [a - b for a, b in zip(ts[0], ts[2])]
     v0 = [a - b for a, b in zip(ts[1], ts[3])]
     n = _cross(u0, v0)
     n_sq = _dot(n, n)
-    if is_zero(n_sq):
+    if is_zero(n_sq, _dot(u0, u0) * _dot(v0, v0)):
         raise DesignError("eq:bravaisConstraints", "u0 = t1r - t3r and v0 = t2r - t4r are parallel",
                           hint="no lattice exists; check the crease vectors")
-    norm_u0 = sqrt(_dot(u0, u0), "norm_u0")
-    area = sqrt(n_sq, "A0")
+    norm_u0 = sqrt(_dot(u0, u0))
+    area = sqrt(n_sq)
     e1 = [x / norm_u0 for x in u0]
     e3 = [x / area for x in n]
     e2 = _cross(e3, e1)
-    out = []
-    for t in ts:
-        entries = [_dot(e, t) for e in (e1, e2, e3)]
-        out.append(sp.Matrix([sp.expand(x.to_sympy()) for x in entries] if exact else entries))
-    return tuple(out)
+    return [[_dot(e, t) for e in (e1, e2, e3)] for t in ts]

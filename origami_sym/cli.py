@@ -274,7 +274,7 @@ def _interval_text(interval):
     lines = []
     for name, end in (("theta-", interval.minus), ("theta+", interval.plus)):
         exact = f" = {end.exact}" if end.exact is not None else ""
-        lines.append(f"{name} = {mpmath.nstr(end.theta, 30)}{exact}")
+        lines.append(f"{name} = {end.theta_text()}{exact}")
         for reason in end.reasons:
             lines.append(f"    ends because {reason}")
     return "\n".join(lines)

@@ -9,8 +9,10 @@ roots FLINT isolates with certified error bounds. A candidate ends the interval
 only if the quantity on the actual branch vanishes there (checked at 60 digits;
 conjugate branches also produce roots of the norm). Endpoints whose minimal
 polynomial over Q has degree <= 2 get a closed form, the others are reported to
-50 significant digits. Float designs are treated through the exact binary value
-of their entries.
+50 significant digits. Designs outside the exact tier (float entries, exact entries
+the tower cannot hold; see :func:`~origami_sym.kinematics.tiers.exact_tier_unavailable_reason`)
+take :func:`~origami_sym.kinematics.interval_numeric.numeric_interval`: 60 digits,
+double roots solved as a system, and an error bound on each end.
 """
 
 from __future__ import annotations
@@ -22,9 +24,11 @@ import flint
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.designs.design import TRIPLES, Design
 from origami_sym.errors import IntervalError
+from origami_sym.kinematics.interval_numeric import numeric_interval
+from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
 
 _DPS = 60
 _ZERO_TOL = mpmath.mpf(10) ** (-45)
@@ -45,6 +49,25 @@ class Endpoint:
     exact: sp.Expr | None  # closed form, when the minimal polynomial has degree <= 2
     s_minimal_polynomial: str  # minimal polynomial of s = tan(theta/2) over Q
     vanishing: list = field(default_factory=list)  # keys of REASONS
+    # numeric ends (designs outside the exact tier): |theta - true end| <= error_bound;
+    # None for the exact tier's ends (certified root isolation at 60+ digits)
+    error_bound: mpmath.mpf | None = None
+
+    def significant_digits(self, limit=30) -> int:
+        """How many significant digits of ``theta`` are certified (at most ``limit``)."""
+        if self.error_bound is None:
+            return limit
+        if self.error_bound == 0 or self.theta == 0:
+            return limit
+        digits = int(mpmath.floor(mpmath.log10(abs(self.theta) / self.error_bound)))
+        return max(1, min(limit, digits))
+
+    def theta_text(self, limit=30) -> str:
+        """theta with only the certified digits, and its bound when it is numeric."""
+        text = mpmath.nstr(self.theta, self.significant_digits(limit))
+        if self.error_bound is not None:
+            text += f" (+- {mpmath.nstr(self.error_bound, 2)})"
+        return text
 
     @property
     def reasons(self):
@@ -54,13 +77,16 @@ class Endpoint:
         return [REASONS[k] for k in self.vanishing]
 
     def as_dict(self):
-        return {
-            "theta": mpmath.nstr(self.theta, 40),
+        out = {
+            "theta": mpmath.nstr(self.theta, self.significant_digits(40)),
             "exact": None if self.exact is None else str(self.exact),
             "tan_half_minimal_polynomial": self.s_minimal_polynomial,
             "vanishing": ["Delta" if k == "Delta" else "V_" + "".join(map(str, k)) for k in self.vanishing],
             "reasons": self.reasons,
         }
+        if self.error_bound is not None:
+            out["error_bound"] = mpmath.nstr(self.error_bound, 3)
+        return out
 
 
 @dataclass
@@ -91,16 +117,20 @@ class MechanismInterval:
         return {"theta_minus": self.minus.as_dict(), "theta_plus": self.plus.as_dict()}
 
 
-def _rationalized(design: Design) -> Design:
-    if design.exact:
-        return design
-    vecs = [[sp.nsimplify(x, rational=True) for x in t] for t in design.t_r]
-    return Design.from_vectors(*vecs, label=design.label, validate=False)
+# the exact-tower stand-in of a design outside the exact tier (numeric evaluation only);
+# kept under its old name for the callers in origami_sym.cli
+_rationalized = rationalized
 
 
 def mechanism_interval(design: Design) -> MechanismInterval:
-    """(theta-, theta+) with closed forms where they exist and the reason for each end."""
-    return _interval_cached(_rationalized(design))
+    """(theta-, theta+) with closed forms where they exist and the reason for each end.
+
+    Exact-tier designs: certified roots in the quadratic tower. Every other design: the
+    60-digit numeric ends of :func:`numeric_interval`, each with an ``error_bound``.
+    """
+    if exact_tier_unavailable_reason(design) is None:
+        return _interval_cached(design)
+    return numeric_interval(design)
 
 
 @lru_cache(maxsize=64)
@@ -141,16 +171,9 @@ def _real_roots(poly: flint.fmpq_poly):
         flint.ctx.dps = old
 
 
-def _sqrt_any(x):
-    # past the end of the branch Delta < 0: the radical (and what depends on it) is complex
-    if isinstance(x, mpmath.mpc) or x < 0:
-        return mpmath.sqrt(mpmath.mpc(x))
-    return mpmath.sqrt(x)
-
-
 def _value(mech, elem, s):
-    radicals = mech.tower.radical_values(s, _mpq, _sqrt_any)
-    return elem.evaluate(s, radicals, _mpq)
+    # past the end of the branch Delta < 0: the radical (and what depends on it) is complex
+    return TowerPoint(mech.tower, s, complex_ok=True)(elem)
 
 
 def _first_event(mech, quantities, ordered, direction) -> Endpoint:

@@ -54,6 +54,11 @@ from origami_sym.errors import DesignError, IntervalError
 _CONST_DPS = 40  # design constants are computed at max(_CONST_DPS, dps + 20) digits
 
 
+# powers of length of the state's entries (the rest - nu, gamma, gamma', A_eff - are scale-free)
+_LENGTH_DIMENSION = {"t": 1, "dt": 1, "u": 1, "v": 1, "du": 1, "dv": 1, "u_sq": 2, "v_sq": 2, "u_dot_v": 2,
+                     "norm_u": 1, "norm_v": 1, "A": 2, "V": 3}
+
+
 # -- backends ----------------------------------------------------------------------------
 class _Float64:
     name, dtype, dps, nan = "float64", float, 16, np.nan
@@ -217,7 +222,14 @@ class NumericMechanism:
         self._interval_arg = interval
         cdps = max(_CONST_DPS, (dps or 0) + 20)
         with mpmath.workdps(cdps):
-            self._precompute(_design_vectors(design, cdps))
+            vecs = _design_vectors(design, cdps)
+            # compute on the design scaled by a power of two (exact) to unit size, so that
+            # |t|^3-sized intermediates neither overflow (1e300) nor underflow (1e-200) in
+            # float64; lengths are scaled back in state() (nu, gamma, A_eff are scale-free)
+            biggest = max(abs(x) for t in vecs for x in t)
+            self._length_exponent = int(mpmath.floor(mpmath.log(biggest, 2))) if biggest > 0 else 0
+            unit = mpmath.ldexp(mpmath.mpf(1), -self._length_exponent)
+            self._precompute([t * unit for t in vecs])
 
     # -- per-design constants (high precision, then rounded to the backend) --------------
     def _precompute(self, T):
@@ -331,6 +343,10 @@ class NumericMechanism:
                 raise err
             for val in out.values():
                 val[mask] = ns.nan
+            if self._length_exponent:
+                for key, dim in _LENGTH_DIMENSION.items():
+                    for _ in range(dim):  # one factor at a time: float64 overflows only if the value does
+                        out[key] = out[key] * ns.const(mpmath.ldexp(mpmath.mpf(1), self._length_exponent))
         return MechanismState(theta=th, **{k: v.reshape(th.shape + v.shape[1:]) for k, v in out.items()})
 
     def _core(self, th):

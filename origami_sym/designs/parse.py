@@ -54,6 +54,9 @@ MAX_INT_DIGITS = 100
 MAX_EXPONENT = 1000
 MAX_POWER_BITS = 100_000  # estimated size of an exact power, blocks (2**1000)**1000 etc.
 MAX_FILE_BYTES = 1_000_000
+# any exact rational built by + - * / (e.g. a long product of 99-digit literals): about 3000
+# digits, below Python's int-to-str limit (4300 digits) that printing a design would hit
+MAX_NUMBER_BITS = 10_000
 
 DESIGN_SYNTAX_HELP = """\
 DESIGN is one of
@@ -167,6 +170,15 @@ def _power(base, exp, node):
     return base**exp
 
 
+def _sized(expr, node):
+    """``expr``, unless one of its exact rationals exceeds MAX_NUMBER_BITS."""
+    bits = max((max(abs(r.p).bit_length(), r.q.bit_length()) for r in expr.atoms(sp.Rational)), default=1)
+    if bits > MAX_NUMBER_BITS:
+        raise ParseError(f"expression{_at(node)} produces an exact number with {bits} bits "
+                         f"(about {int(bits * 0.30103)} digits); the limit is {MAX_NUMBER_BITS} bits")
+    return expr
+
+
 def _eval(node):
     """Build the SymPy value of a scalar expression node (whitelist only)."""
     if isinstance(node, ast.Constant):
@@ -186,9 +198,9 @@ def _eval(node):
     if isinstance(node, ast.BinOp):
         left, right = _eval(node.left), _eval(node.right)
         if isinstance(node.op, ast.Pow):
-            return _power(left, right, node)
+            return _sized(_power(left, right, node), node)
         if type(node.op) in _BINOPS:
-            return _BINOPS[type(node.op)](left, right)
+            return _sized(_BINOPS[type(node.op)](left, right), node)
         raise _disallowed(node, "; use + - * / **")
     if isinstance(node, ast.UnaryOp):
         if isinstance(node.op, (ast.UAdd, ast.USub)):
@@ -339,6 +351,8 @@ def _parse_toml_file(name):
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ParseError(f"{name}: invalid TOML: {exc}") from None
+    except (RecursionError, MemoryError):
+        raise ParseError(f"{name}: invalid design file: it is nested too deeply") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ParseError(f"{name}: cannot read design file: {exc}") from None
     unknown = sorted(set(data) - {"preset", "parameters", "vectors"})

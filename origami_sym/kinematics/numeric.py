@@ -226,6 +226,11 @@ class NumericMechanism:
             # compute on the design scaled by a power of two (exact) to unit size, so that
             # |t|^3-sized intermediates neither overflow (1e300) nor underflow (1e-200) in
             # float64; lengths are scaled back in state() (nu, gamma, A_eff are scale-free)
+            norms = [mpmath.sqrt(dot(t, t)) for t in vecs]
+            if dps is None and min(norms) < mpmath.ldexp(max(norms), -300):
+                raise DesignError("input", "crease lengths differ by more than a factor 2^300 (1e90); float64 "
+                                  "evaluation of the mechanism cannot resolve such a design",
+                                  value=[mpmath.nstr(n, 3) for n in norms], hint="rescale the creases")
             biggest = max(abs(x) for t in vecs for x in t)
             self._length_exponent = int(mpmath.floor(mpmath.log(biggest, 2))) if biggest > 0 else 0
             unit = mpmath.ldexp(mpmath.mpf(1), -self._length_exponent)

@@ -18,6 +18,9 @@ from origami_sym.designs.design import Design
 from origami_sym.errors import InexactDesignError
 
 _RATIONAL_BITS = 80  # mantissa bits of the rational stand-ins of numeric entries (rationalized)
+# exact rationals beyond this size make the tower's polynomial coefficients explode (a
+# 3000-digit entry did not finish in minutes; 10**300 takes seconds)
+MAX_EXACT_BITS = 1024
 
 
 @lru_cache(maxsize=256)
@@ -35,6 +38,11 @@ def exact_tier_unavailable_reason(design: Design) -> str | None:
         return ("the exact tier needs exact entries and this design has floating-point entries "
                 f"(e.g. {floats[0] if floats else '?'}); write them exactly (1/2, sqrt(3)/2, cos(pi/5)) "
                 "to use it")
+    bits = max((max(abs(r.p).bit_length(), r.q.bit_length())
+                for t in design.intrinsic_vectors for x in t for r in sp.sympify(x).atoms(sp.Rational)), default=1)
+    if bits > MAX_EXACT_BITS:
+        return (f"the exact tier is limited to rationals of {MAX_EXACT_BITS} bits (about "
+                f"{int(MAX_EXACT_BITS * 0.30103)} digits) and this design has one of {bits} bits")
     from origami_sym.kinematics.exact import ExactMechanism
 
     try:

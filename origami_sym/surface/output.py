@@ -37,8 +37,8 @@ TOLERANCES = {
     "metric.first_fund_fd_vs_AtA_max": 1e-9,
     "metric.grid_RA_metric_max": 1e-12,
     "fundamental_forms.II_fd_vs_derived_rel": 1e-7,
-    "gauss_curvature.K_fd_vs_formula_max": 1e-7,
-    "poisson.ratio_vs_nu_max": 1e-6,
+    "gauss_curvature.K_fd_vs_formula_rel": 1e-7,
+    "poisson.link_rel": 1e-6,
     "energy.rel_error": 1e-8,
 }
 

@@ -199,20 +199,28 @@ class SoftMode:
         }
         lam = {"pq": p * q}
         signgc = np.sign(-(lam["pq"]) * kap ** 2 - tau ** 2)
+        # K = det(II)/det(G): compared relative to the size of the determinant's terms
+        # (|II11 II22| + II12^2)/det G, so a small curvature does not inflate the error
+        K_terms = (np.abs(II[:, 0, 0] * II[:, 1, 1]) + II[:, 0, 1] ** 2) / np.abs(np.linalg.det(G))
         out["gauss_curvature"] = {
             "K_fd_min": float(K_num.min()), "K_fd_max": float(K_num.max()),
             "K_fd_vs_formula_max": float(np.max(np.abs(K_num - K_th))),
+            "K_fd_vs_formula_rel": float(np.max(np.abs(K_num - K_th)) / max(1e-300, float(np.max(K_terms)))),
             "sign_agrees_signGC": bool(np.all(np.sign(K_num[strong]) == signgc[strong])),
             "n_points": int(m), "n_sign_checked": int(np.sum(strong)),
             "K_formula_min": float(K_th.min()), "K_formula_max": float(K_th.max()),
         }
-        # Poisson link where kappa_v0 != 0
+        # Poisson link kappa_u = nu kappa_v, checked multiplied out: |ku - nu kv| relative to
+        # the size of its terms. The ratio ku/kv - nu (kept as information) divides the
+        # finite-difference error of ku by kv, which may be 1e-3 of |II| where selected.
         ku = II_lat_num[:, 0, 0] / np.einsum("ma,ma->m", cp.u, cp.u)
         kv = II_lat_num[:, 1, 1] / np.einsum("ma,ma->m", cp.v, cp.v)
         sel = np.abs(kv) > 1e-3 * max(1e-300, float(np.max(np.abs(II_lat_num))))
+        link_scale = max(1e-300, float(np.max(np.abs(ku) + np.abs(cp.nu * kv))))
         out["poisson"] = {"n_points": int(np.sum(sel)),
                           "ratio_vs_nu_max": float(np.max(np.abs(ku[sel] / kv[sel] - cp.nu[sel])))
-                          if np.any(sel) else None}
+                          if np.any(sel) else None,
+                          "link_rel": float(np.max(np.abs(ku - cp.nu * kv)) / link_scale)}
         return out
 
     # -- energy (eq:Weff, eq:MainLim) -------------------------------------------------------------

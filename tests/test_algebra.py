@@ -8,7 +8,8 @@ import pickle
 import pytest
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq, to_tower
+from origami_sym.algebra.evaluate import TowerPoint
+from origami_sym.algebra.numbers import to_tower
 from origami_sym.algebra.ratfunc import RatFunc
 from origami_sym.algebra.tower import S, Tower
 from origami_sym.errors import InexactDesignError
@@ -39,7 +40,7 @@ def test_denesting_and_relations_between_constants():
     assert len(T.levels) == 2
     assert (z * z - 2 - r3).is_zero()
     with mpmath.workdps(40):
-        assert abs(z.evaluate(0, T.radical_values(0, _mpq, mpmath.sqrt), _mpq)
+        assert abs(TowerPoint(T, 0)(z)
                    - mpmath.sqrt(2 + mpmath.sqrt(3))) < mpmath.mpf(10) ** -35
 
 
@@ -69,9 +70,9 @@ def test_theta_dependent_level_inverse_and_derivative():
     with mpmath.workdps(40):
         for th in ("0.3", "-1.1"):
             s = mpmath.tan(mpmath.mpf(th) / 2)
-            rv = T.radical_values(s, _mpq, mpmath.sqrt)
+            point = TowerPoint(T, s)
             numeric = sp.N(sp.diff(expr, theta).subs(theta, sp.Float(th, 40)), 40)
-            assert abs(x.d_dtheta().evaluate(s, rv, _mpq) - mpmath.mpf(str(numeric))) < mpmath.mpf(10) ** -30
+            assert abs(point(x.d_dtheta()) - mpmath.mpf(str(numeric))) < mpmath.mpf(10) ** -30
 
 
 def test_square_theta_radicand_uses_exact_root():

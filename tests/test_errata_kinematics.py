@@ -3,7 +3,7 @@
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.designs import eggbox, from_sector_angles, miura
 from origami_sym.identities import verify
 from origami_sym.kinematics.exact import ExactMechanism, cross, dot
@@ -13,7 +13,7 @@ from origami_sym.kinematics.interval import mechanism_interval
 def _value(m, elem, theta):
     with mpmath.workdps(50):
         s = mpmath.tan(mpmath.mpf(theta) / 2)
-        return elem.evaluate(s, m.tower.radical_values(s, _mpq, mpmath.sqrt), _mpq)
+        return TowerPoint(m.tower, s)(elem)
 
 
 def test_lemma_A1_partial_gamma_need_not_be_positive():

@@ -9,7 +9,8 @@ import mpmath
 import pytest
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq, to_tower
+from origami_sym.algebra.evaluate import TowerPoint
+from origami_sym.algebra.numbers import to_tower
 from origami_sym.designs import eggbox
 from origami_sym.identities import verify
 from origami_sym.kinematics.exact import ExactMechanism, cross, dot
@@ -28,7 +29,7 @@ ISSUE2_IDENTITIES = ["crease-lengths", "sector-angles", "lattice-angle", "planar
 def value(mech, elem, theta, dps=50):
     with mpmath.workdps(dps):
         s = mpmath.tan(mpmath.mpf(theta) / 2)
-        return elem.evaluate(s, mech.tower.radical_values(s, _mpq, mpmath.sqrt), _mpq)
+        return TowerPoint(mech.tower, s)(elem)
 
 
 def shifted_cos(mech, phi):

@@ -57,6 +57,11 @@ class TowerPoint:
             return [self(v) for v in value]
         return value.evaluate(self.s, self.radicals, mpq)
 
+    def magnitude(self, elem):
+        """|a| + |b| |r_k|, recursively: the size of the terms whose sum is the value (the
+        scale against which rounding noise in ``self(elem)`` is measured)."""
+        return _magnitude(elem, self.s, self.radicals)
+
     @classmethod
     def at_theta(cls, tower, theta, complex_ok: bool = False) -> "TowerPoint":
         """The point s = tan(theta/2) for an angle ``theta`` (mpf, float, int or str)."""

@@ -255,7 +255,11 @@ def generate(spec: ModuleSpec, design=None) -> GeneratedModule:
     t_start = time.perf_counter()
     if design is None:
         design = parse_design(spec.design)
-    graph = DerivationGraph(design, hessians=parse_hessian(spec.hessian), backend="symbolic")
+    from origami_sym.kinematics.tiers import rationalized
+
+    # designs outside the exact tier (floats, non-constructible numbers) are generated from
+    # their exact rational stand-in: the code generator's constants must be exact
+    graph = DerivationGraph(rationalized(design), hessians=parse_hessian(spec.hessian), backend="symbolic")
     cat = catalogue()
     qs = [cat[n] for n in spec.quantities]
     exprs = [build(graph, q) for q in qs]

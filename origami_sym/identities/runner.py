@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.identities.registry import IDENTITIES, Identity, NotApplicable, Residuals
 
 SAMPLE_POINTS = 4
@@ -144,15 +144,15 @@ def _sampled_design(res, graph):
     for theta in _sample_thetas(graph):
         for dps in SAMPLE_DPS:
             with mpmath.workdps(dps + 10):
-                s = mpmath.tan(mpmath.mpf(theta.p) / theta.q / 2)
-                radicals = tower.radical_values(s, _mpq, mpmath.sqrt)
+                point = TowerPoint.at_theta(tower, mpmath.mpf(theta.p) / theta.q)
                 for name, lhs, rhs in res.items:
-                    a = lhs.evaluate(s, radicals, _mpq)
-                    b = rhs.evaluate(s, radicals, _mpq)
-                    scale = max(abs(a), abs(b), mpmath.mpf(1))
+                    a, b = point(lhs), point(rhs)
+                    # relative to the size of the terms (not to 1): the verdict does not depend on
+                    # the design's scale, and exact zeros evaluated as rounding noise still pass
+                    scale = max(point.magnitude(lhs), point.magnitude(rhs))
                     if abs(a - b) > mpmath.mpf(10) ** (10 - dps) * scale:
                         return False, f"{name}: |lhs - rhs| = {mpmath.nstr(abs(a - b), 5)} at theta = {theta}, {dps} digits"
-    return True, "all residuals below 10^-40 (50 digits) and 10^-90 (100 digits), relative"
+    return True, "all residuals below 10^-40 (50 digits) and 10^-90 (100 digits), relative to their terms"
 
 
 def _sampled_structural(res, graph):

@@ -122,19 +122,26 @@ def _n(x, dps=_DPS):
 
 
 def _is_zero(x) -> bool:
-    """Exact zero test of a real constant: 60-digit value, then the quadratic tower."""
+    """Exact zero test of a real constant: 60-digit value, then the quadratic tower.
+
+    Thresholds are relative to the size of x's terms (a design scaled by 1e-20 or 1e300
+    gets the same answers).
+    """
     x = sp.sympify(x)
     if x.is_Rational:
         return x == 0
-    if abs(_n(x)) > mpmath.mpf(10) ** (-40):
+    value = abs(_n(x))
+    size = sum((abs(_n(a)) for a in x.args), mpmath.mpf(0)) if x.is_Add else value
+    if value > mpmath.mpf(10) ** (-40) * size:
         return False
     from origami_sym.algebra.numbers import to_tower
     from origami_sym.algebra.tower import Tower
+    from origami_sym.errors import InexactDesignError
 
     try:
         return to_tower(x, Tower()).is_zero()
-    except Exception:  # not constructible (transcendental): decide at 60 digits
-        return abs(_n(x)) < mpmath.mpf(10) ** (-55)
+    except InexactDesignError:  # not constructible (transcendental) or too deep: decide at 60 digits
+        return value <= mpmath.mpf(10) ** (-55) * size
 
 
 def _clean(x):

@@ -69,16 +69,30 @@ class TowerPoint:
 
 
 def exact_value(value, theta, dps: int = 50):
-    """A tower element (or nested list of them) at ``theta``, correct to about ``dps`` digits.
+    """A tower element (or nested list of them) at ``theta``, correct to ``dps`` digits.
 
-    Evaluated with 10 guard digits and rounded once to ``dps`` digits; a float ``theta`` is
-    taken exactly (its binary value).
+    Canonical forms a + b r can cancel heavily (spurious poles at zeros of conjugates, large
+    rationals), so the value is computed at dps + 10 digits and again at twice that, doubling
+    until two successive values agree to ``dps`` digits relative to the terms' size; then it
+    is rounded once. A float ``theta`` is taken exactly (its binary value).
     """
-    with mpmath.workdps(dps + 10):
-        tower = _tower_of(value)
-        raw = TowerPoint.at_theta(tower, theta)(value)
-    with mpmath.workdps(dps):
-        return _round(raw)
+    tower = _tower_of(value)
+    prec_dps, previous = dps + 10, None
+    while prec_dps <= _MAX_DPS:
+        with mpmath.workdps(prec_dps):
+            point = TowerPoint.at_theta(tower, theta)
+            current = point(value)
+            if previous is not None and _agree(previous, current, dps):
+                with mpmath.workdps(dps):
+                    return _round(current)
+        previous, prec_dps = current, 2 * prec_dps
+    raise ArithmeticError(f"the value at theta = {theta} did not settle to {dps} digits by {_MAX_DPS} digits")
+
+
+def _agree(a, b, dps):
+    if isinstance(a, list):
+        return all(_agree(x, y, dps) for x, y in zip(a, b))
+    return abs(a - b) <= mpmath.mpf(10) ** (-dps) * max(abs(a), abs(b), mpmath.mpf(10) ** (-dps))
 
 
 def _tower_of(value):

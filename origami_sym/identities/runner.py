@@ -77,10 +77,17 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
     """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all."""
     from origami_sym.tensors import DerivationGraph
 
+    from origami_sym.errors import InexactDesignError
+    from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
+
     tiers = ("exact", "sampled") if tier == "all" else (tier,)
-    graph = DerivationGraph(design, hessians=hessians) if design is not None else None
-    if graph is not None and "exact" in tiers:
-        design.require_exact("exact verification")
+    if design is not None and "exact" in tiers:
+        reason = exact_tier_unavailable_reason(design)
+        if reason is not None:
+            raise InexactDesignError(f"exact verification does not apply: {reason} (the sampled tier does)")
+    # the sampled tier evaluates the exact tower of the design's rational stand-in when the
+    # design itself is outside the exact tier (floats, non-constructible numbers)
+    graph = DerivationGraph(rationalized(design), hessians=hessians) if design is not None else None
     results = []
     for ident in identities if identities is not None else selected(keys):
         if ident.kind == "design" and graph is None:

@@ -148,7 +148,9 @@ def _in_direction(values, direction):
 
 
 def _closed_form_end(P, direction):
-    """(theta, bound, kind) of the first zero of V_341 or Delta in ``direction``."""
+    """(theta, bound, spread) of the first zero of V_341 or Delta in ``direction``; ``spread`` > 0
+    when it is a double zero of Delta: how far (sqrt of the noise) the data noise can move
+    the zeros of the other quantities that meet there."""
     v341 = lambda th: P.R * mpmath.sin(th - P.phi)  # noqa: E731  (V_341/|t4|)
     theta_V = _in_direction([P.phi + k * mpmath.pi for k in range(-3, 4)], direction)[0]
     delta_zeros = []
@@ -159,6 +161,7 @@ def _closed_form_end(P, direction):
             delta_zeros += [P.phi + sgn * rho + 2 * m * mpmath.pi for sgn in (1, -1) for m in range(-2, 3)]
     delta_zeros = _in_direction(delta_zeros, direction)
     noise_delta = 8 * P.rel * P.scale_Delta
+    spread = mpmath.mpf(0)
     if abs(_delta(P, theta_V)) <= noise_delta:
         # a double zero of Delta at the V_341 zero, within the data noise: solve the system
         curvature = abs(_derivative(lambda th: _derivative(lambda u: _delta(P, u), th), theta_V))
@@ -166,9 +169,9 @@ def _closed_form_end(P, direction):
         delta_zeros = [z for z in delta_zeros if abs(z - theta_V) > spread]
     if delta_zeros and direction * delta_zeros[0] < direction * theta_V:
         th = delta_zeros[0]
-        return th, _bound(P, lambda u: _delta(P, u), th, P.scale_Delta), "Delta"
+        return th, _bound(P, lambda u: _delta(P, u), th, P.scale_Delta), mpmath.mpf(0)
     size_13 = mpmath.sqrt(_dot(P.t[0], P.t[0]) * _dot(P.t[2], P.t[2]))  # the size of t1.a3, t1.b3
-    return theta_V, _bound(P, v341, theta_V, size_13), "V_341"
+    return theta_V, _bound(P, v341, theta_V, size_13), spread
 
 
 def _bisect(f, lo, hi, sign_lo):
@@ -184,7 +187,7 @@ def _bisect(f, lo, hi, sign_lo):
 
 
 def _end(P, direction):
-    theta_c, bound, _kind = _closed_form_end(P, direction)
+    theta_c, bound, spread = _closed_form_end(P, direction)
     reference = _quantities(P, mpmath.mpf(0))
     noise_V = 8 * P.rel * P.scale_V
     for key in ((2, 3, 4), (4, 1, 2)):
@@ -195,7 +198,9 @@ def _end(P, direction):
             th = theta_c * j / _GRID
             if sign * f(th) < -noise_V:
                 root = _bisect(f, previous, th, sign)
-                if direction * root < direction * theta_c:
+                # at a double zero of Delta (flat state) every V_ijk vanishes too; for data with
+                # rounding noise their zeros scatter by ~sqrt(noise) around it: the same event
+                if direction * root < direction * theta_c and abs(root - theta_c) > spread:
                     theta_c, bound = root, _bound(P, f, root, P.scale_V)
                 break
             previous = th

@@ -104,7 +104,7 @@ def test_interval_ends_make_a_triple_product_vanish(design):
             size = max(float(np.linalg.norm(np.array(x, dtype=float))) for x in t) ** 3
             smallest.append((k, min(abs(float(v)) for v in V) / size))
         assert len(smallest) >= 2
-        (k_far, far), (k_near, close) = smallest[0], smallest[-1]
+        (_k_far, far), (k_near, close) = smallest[0], smallest[-1]
         # V ~ delta at a simple zero, ~ sqrt(delta) where Delta = 0 (V_123 = |t1| sqrt(Delta))
         assert close < 10 * 10.0 ** (-k_near / 2) and close < far / 5
 

@@ -35,6 +35,7 @@ import mpmath
 import sympy as sp
 
 from origami_sym.designs.design import TRIPLES, Design, mp_value
+from origami_sym.kinematics.endpoints import Endpoint, MechanismInterval
 
 _DPS = 60
 _GRID = 96  # samples of V_234, V_412 between 0 and the first closed-form end
@@ -218,8 +219,6 @@ def _vanishing(P, theta):
 @lru_cache(maxsize=64)
 def numeric_interval(design: Design):
     """(theta-, theta+) as a MechanismInterval whose ends carry ``error_bound`` (no closed forms)."""
-    from origami_sym.kinematics.interval import Endpoint, MechanismInterval
-
     with mpmath.workdps(_DPS):
         P = _vertex(design)
         ends = []

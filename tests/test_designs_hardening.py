@@ -52,9 +52,16 @@ def test_scale_does_not_change_validity_interval_or_nu(exponent):
     iv0, iv = mechanism_interval(base), mechanism_interval(scaled)
     assert iv.minus.exact == iv0.minus.exact and iv.plus.s_minimal_polynomial == iv0.plus.s_minimal_polynomial
     assert abs(_nu(scaled, 0.3) - _nu(base, 0.3)) < 1e-13
-    coplanar = [[c * x for x in t] for t in ([1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 1])]
-    with pytest.raises(DesignError, match="eq:tangentsConstraints"):
-        vectors(*coplanar)
+    invalid = {  # the same rejection at every scale (condition and, for floats, relative test)
+        "eq:tangentsConstraints": ([1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 1]),
+        "eq:selfConstraint": ([1, 0, 0], [0, 1, 0], [1, 1, -1], [0, 0, 1]),
+        "eq:bravaisConstraints": ([1, 0, R(1, 2)], [0, 1, R(-1, 2)], [-1, 0, R(1, 5)], [0, -1, R(-1, 2)]),
+    }
+    for condition, ts in invalid.items():
+        for factor in (c, sp.Float(float(c))):
+            with pytest.raises(DesignError) as info:
+                vectors(*[[factor * x for x in t] for t in ts])
+            assert info.value.condition == condition
 
 
 def test_scaled_exact_miura_keeps_its_exact_interval():

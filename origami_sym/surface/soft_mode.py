@@ -210,17 +210,20 @@ class SoftMode:
             "n_points": int(m), "n_sign_checked": int(np.sum(strong)),
             "K_formula_min": float(K_th.min()), "K_formula_max": float(K_th.max()),
         }
-        # Poisson link kappa_u = nu kappa_v, checked multiplied out: |ku - nu kv| relative to
-        # the size of its terms. The ratio ku/kv - nu (kept as information) divides the
-        # finite-difference error of ku by kv, which may be 1e-3 of |II| where selected.
-        ku = II_lat_num[:, 0, 0] / np.einsum("ma,ma->m", cp.u, cp.u)
+        # Poisson link kappa_u = nu kappa_v where kappa_v0 is resolved (|kv| > 1e-3 |II|), checked
+        # multiplied out: |ku - nu kv| relative to the curvature scale max|II|/|u|^2 of the mode
+        # (the finite-difference error is absolute in II). The ratio ku/kv - nu, kept as
+        # information, divides that error by kv, 1e-3 of |II| at worst.
+        usq = np.einsum("ma,ma->m", cp.u, cp.u)
+        ku = II_lat_num[:, 0, 0] / usq
         kv = II_lat_num[:, 1, 1] / np.einsum("ma,ma->m", cp.v, cp.v)
         sel = np.abs(kv) > 1e-3 * max(1e-300, float(np.max(np.abs(II_lat_num))))
-        link_scale = max(1e-300, float(np.max(np.abs(ku) + np.abs(cp.nu * kv))))
+        curvature_scale = max(1e-300, float(np.max(np.max(np.abs(II_lat_num), axis=(1, 2)) / usq)))
         out["poisson"] = {"n_points": int(np.sum(sel)),
                           "ratio_vs_nu_max": float(np.max(np.abs(ku[sel] / kv[sel] - cp.nu[sel])))
                           if np.any(sel) else None,
-                          "link_rel": float(np.max(np.abs(ku - cp.nu * kv)) / link_scale)}
+                          "link_rel": float(np.max(np.abs(ku[sel] - cp.nu[sel] * kv[sel])) / curvature_scale)
+                          if np.any(sel) else None}
         return out
 
     # -- energy (eq:Weff, eq:MainLim) -------------------------------------------------------------

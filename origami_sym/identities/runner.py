@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.identities.registry import IDENTITIES, Identity, NotApplicable, Residuals
 
 SAMPLE_POINTS = 4
@@ -79,19 +79,20 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
     """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all.
 
     Designs without an exact tier (float or non-constructible entries, see
-    :mod:`origami_sym.identities.applicability`) get "n/a" exact results with the reason
-    and a sampled tier on their exact surrogate. ``cache=True`` reads and writes exact-tier
+    :func:`origami_sym.kinematics.tiers.exact_tier_unavailable_reason`) get "n/a" exact results
+    with the reason and a sampled tier on their exact rational stand-in
+    (:func:`~origami_sym.kinematics.tiers.rationalized`). ``cache=True`` reads and writes exact-tier
     verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`)."""
-    from origami_sym.identities.applicability import exact_tier_reason, sampling_design
+    from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
     from origami_sym.tensors import DerivationGraph
 
     tiers = ("exact", "sampled") if tier == "all" else (tier,)
     if tier not in ("exact", "sampled", "all"):
         raise ValueError(f"tier must be exact, sampled or all, got {tier!r}")
-    no_exact = exact_tier_reason(design) if design is not None else None
+    no_exact = exact_tier_unavailable_reason(design) if design is not None else None
     graph = None
     if design is not None:
-        surrogate = sampling_design(design) if no_exact else design
+        surrogate = rationalized(design)  # the design itself when the exact tier applies
         graph = DerivationGraph(surrogate, hessians=hessians, cache=cache and not no_exact)
     use_cache = cache and identities is None
     suffix = "-printed" if use_printed else ""
@@ -108,7 +109,8 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         store = verdicts[ident.kind] if ident.kind in verdicts else None
         for t in tiers:
             if t == "exact" and no_exact and ident.kind == "design":
-                results.append(_not_applicable(ident, no_exact))
+                results.append(_not_applicable(ident, f"n/a: {no_exact}; the sampled tier checks the identities "
+                                                            "on the design's exact rational stand-in"))
                 continue
             hit = store.get(ident) if store is not None and t == "exact" else None
             result = hit or _run_one(ident, builder, t, graph)
@@ -225,15 +227,15 @@ def _sampled_design(res, graph):
     for theta in _sample_thetas(graph):
         for dps in SAMPLE_DPS:
             with mpmath.workdps(dps + 10):
-                s = mpmath.tan(mpmath.mpf(theta.p) / theta.q / 2)
-                radicals = tower.radical_values(s, _mpq, mpmath.sqrt)
+                point = TowerPoint.at_theta(tower, mpmath.mpf(theta.p) / theta.q)
                 for name, lhs, rhs in res.items:
-                    a = lhs.evaluate(s, radicals, _mpq)
-                    b = rhs.evaluate(s, radicals, _mpq)
-                    scale = max(abs(a), abs(b), mpmath.mpf(1))
+                    a, b = point(lhs), point(rhs)
+                    # relative to the size of the terms (not to 1): the verdict does not depend on
+                    # the design's scale, and exact zeros evaluated as rounding noise still pass
+                    scale = max(point.magnitude(lhs), point.magnitude(rhs))
                     if abs(a - b) > mpmath.mpf(10) ** (10 - dps) * scale:
                         return False, f"{name}: |lhs - rhs| = {mpmath.nstr(abs(a - b), 5)} at theta = {theta}, {dps} digits"
-    return True, "all residuals below 10^-40 (50 digits) and 10^-90 (100 digits), relative"
+    return True, "all residuals below 10^-40 (50 digits) and 10^-90 (100 digits), relative to their terms"
 
 
 def _sampled_structural(res, graph):

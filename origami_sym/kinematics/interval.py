@@ -9,98 +9,43 @@ roots FLINT isolates with certified error bounds. A candidate ends the interval
 only if the quantity on the actual branch vanishes there (checked at 60 digits;
 conjugate branches also produce roots of the norm). Endpoints whose minimal
 polynomial over Q has degree <= 2 get a closed form, the others are reported to
-50 significant digits. Float designs are treated through the exact binary value
-of their entries.
+50 significant digits. Designs outside the exact tier (float entries, exact entries
+the tower cannot hold; see :func:`~origami_sym.kinematics.tiers.exact_tier_unavailable_reason`)
+take :func:`~origami_sym.kinematics.interval_numeric.numeric_interval`: 60 digits,
+double roots solved as a system, and an error bound on each end.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from functools import lru_cache
 
 import flint
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.designs.design import TRIPLES, Design
-from origami_sym.errors import IntervalError
+from origami_sym.kinematics.endpoints import REASONS, Endpoint, MechanismInterval  # noqa: F401 (re-exported)
+from origami_sym.kinematics.interval_numeric import numeric_interval
+from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
 
 _DPS = 60
 _ZERO_TOL = mpmath.mpf(10) ** (-45)
 
-REASONS = {
-    (1, 2, 3): "V_123 = t1.(t2 x t3) -> 0: creases t1, t2, t3 become coplanar",
-    (2, 3, 4): "V_234 = t2.(t3 x t4) -> 0: creases t2, t3, t4 become coplanar",
-    (3, 4, 1): "V_341 = t3.(t4 x t1) -> 0: creases t3, t4, t1 become coplanar",
-    (4, 1, 2): "V_412 = t4.(t1 x t2) -> 0: creases t4, t1, t2 become coplanar",
-    "Delta": "the gamma equation b cos(gamma) + c sin(gamma) = d loses its real root (Delta = b^2 + c^2 - d^2 -> 0;"
-             " the two roots merge, so V_123 = |t1r| d f_comp/d gamma -> 0 as well)",
-}
-
-
-@dataclass
-class Endpoint:
-    theta: mpmath.mpf  # 50+ significant digits
-    exact: sp.Expr | None  # closed form, when the minimal polynomial has degree <= 2
-    s_minimal_polynomial: str  # minimal polynomial of s = tan(theta/2) over Q
-    vanishing: list = field(default_factory=list)  # keys of REASONS
-
-    @property
-    def reasons(self):
-        if all(ijk in self.vanishing for ijk in TRIPLES):
-            return ["all creases become coplanar (flat or fully folded state): V_123 = V_234 = V_341 = V_412 = 0"
-                    + (", and Delta = 0 (the two gamma roots merge)" if "Delta" in self.vanishing else "")]
-        return [REASONS[k] for k in self.vanishing]
-
-    def as_dict(self):
-        return {
-            "theta": mpmath.nstr(self.theta, 40),
-            "exact": None if self.exact is None else str(self.exact),
-            "tan_half_minimal_polynomial": self.s_minimal_polynomial,
-            "vanishing": ["Delta" if k == "Delta" else "V_" + "".join(map(str, k)) for k in self.vanishing],
-            "reasons": self.reasons,
-        }
-
-
-@dataclass
-class MechanismInterval:
-    minus: Endpoint
-    plus: Endpoint
-
-    @property
-    def theta_minus(self):
-        return self.minus.theta
-
-    @property
-    def theta_plus(self):
-        return self.plus.theta
-
-    def contains(self, theta) -> bool:
-        return self.theta_minus < theta < self.theta_plus
-
-    def check(self, theta, name="theta"):
-        if not self.contains(theta):
-            raise IntervalError(
-                f"{name} = {theta} is outside the mechanism interval ({mpmath.nstr(self.theta_minus, 12)}, "
-                f"{mpmath.nstr(self.theta_plus, 12)}) where the mountain-valley assignment is preserved "
-                "(eq:MVPreserve)"
-            )
-
-    def as_dict(self):
-        return {"theta_minus": self.minus.as_dict(), "theta_plus": self.plus.as_dict()}
-
-
-def _rationalized(design: Design) -> Design:
-    if design.exact:
-        return design
-    vecs = [[sp.nsimplify(x, rational=True) for x in t] for t in design.t_r]
-    return Design.from_vectors(*vecs, label=design.label, validate=False)
+# the exact-tower stand-in of a design outside the exact tier (numeric evaluation only);
+# kept under its old name for the callers in origami_sym.cli
+_rationalized = rationalized
 
 
 def mechanism_interval(design: Design) -> MechanismInterval:
-    """(theta-, theta+) with closed forms where they exist and the reason for each end."""
-    return _interval_cached(_rationalized(design))
+    """(theta-, theta+) with closed forms where they exist and the reason for each end.
+
+    Exact-tier designs: certified roots in the quadratic tower. Every other design: the
+    60-digit numeric ends of :func:`numeric_interval`, each with an ``error_bound``.
+    """
+    if exact_tier_unavailable_reason(design) is None:
+        return _interval_cached(design)
+    return numeric_interval(design)
 
 
 @lru_cache(maxsize=64)
@@ -141,16 +86,9 @@ def _real_roots(poly: flint.fmpq_poly):
         flint.ctx.dps = old
 
 
-def _sqrt_any(x):
-    # past the end of the branch Delta < 0: the radical (and what depends on it) is complex
-    if isinstance(x, mpmath.mpc) or x < 0:
-        return mpmath.sqrt(mpmath.mpc(x))
-    return mpmath.sqrt(x)
-
-
 def _value(mech, elem, s):
-    radicals = mech.tower.radical_values(s, _mpq, _sqrt_any)
-    return elem.evaluate(s, radicals, _mpq)
+    # past the end of the branch Delta < 0: the radical (and what depends on it) is complex
+    return TowerPoint(mech.tower, s, complex_ok=True)(elem)
 
 
 def _first_event(mech, quantities, ordered, direction) -> Endpoint:

@@ -199,19 +199,30 @@ class SoftMode:
         }
         lam = {"pq": p * q}
         signgc = np.sign(-(lam["pq"]) * kap ** 2 - tau ** 2)
+        # K = det(II)/det(G): compared relative to the size of the determinant's terms
+        # (|II11 II22| + II12^2)/det G, so a small curvature does not inflate the error
+        K_terms = (np.abs(II[:, 0, 0] * II[:, 1, 1]) + II[:, 0, 1] ** 2) / np.abs(np.linalg.det(G))
         out["gauss_curvature"] = {
             "K_fd_min": float(K_num.min()), "K_fd_max": float(K_num.max()),
             "K_fd_vs_formula_max": float(np.max(np.abs(K_num - K_th))),
+            "K_fd_vs_formula_rel": float(np.max(np.abs(K_num - K_th)) / max(1e-300, float(np.max(K_terms)))),
             "sign_agrees_signGC": bool(np.all(np.sign(K_num[strong]) == signgc[strong])),
             "n_points": int(m), "n_sign_checked": int(np.sum(strong)),
             "K_formula_min": float(K_th.min()), "K_formula_max": float(K_th.max()),
         }
-        # Poisson link where kappa_v0 != 0
-        ku = II_lat_num[:, 0, 0] / np.einsum("ma,ma->m", cp.u, cp.u)
+        # Poisson link kappa_u = nu kappa_v where kappa_v0 is resolved (|kv| > 1e-3 |II|), checked
+        # multiplied out: |ku - nu kv| relative to the curvature scale max|II|/|u|^2 of the mode
+        # (the finite-difference error is absolute in II). The ratio ku/kv - nu, kept as
+        # information, divides that error by kv, 1e-3 of |II| at worst.
+        usq = np.einsum("ma,ma->m", cp.u, cp.u)
+        ku = II_lat_num[:, 0, 0] / usq
         kv = II_lat_num[:, 1, 1] / np.einsum("ma,ma->m", cp.v, cp.v)
         sel = np.abs(kv) > 1e-3 * max(1e-300, float(np.max(np.abs(II_lat_num))))
+        curvature_scale = max(1e-300, float(np.max(np.max(np.abs(II_lat_num), axis=(1, 2)) / usq)))
         out["poisson"] = {"n_points": int(np.sum(sel)),
                           "ratio_vs_nu_max": float(np.max(np.abs(ku[sel] / kv[sel] - cp.nu[sel])))
+                          if np.any(sel) else None,
+                          "link_rel": float(np.max(np.abs(ku[sel] - cp.nu[sel] * kv[sel])) / curvature_scale)
                           if np.any(sel) else None}
         return out
 

@@ -39,3 +39,13 @@ class IntervalError(OrigamiSymError, ValueError):
 class BarHingeError(OrigamiSymError, ValueError):
     """Bad input to the bar-and-hinge model or the recovery construction (cell size, fields,
     exponents, vertex arrays); the message names the quantity and its value."""
+
+
+class OutputError(OrigamiSymError, ValueError):
+    """An output location cannot be used (empty, an existing file where a directory is wanted,
+    not writable, a pseudo file system); raised before any computation starts."""
+
+
+class OptionError(OrigamiSymError, ValueError):
+    """An option value out of its range (non-finite, too large, too few levels ...); the message
+    names the option as the user wrote it."""

@@ -10,10 +10,9 @@ Sec. 4.2 for the Miura and Eggbox bend modes at l = 2^-3 .. 2^-5).
 
 from __future__ import annotations
 
-import mpmath
 import numpy as np
 
-from origami_sym.designs import eggbox, miura
+from origami_sym import api
 
 
 def paper_miura_lengths(theta):
@@ -36,18 +35,14 @@ def eggbox_paper_parameter(norm_u, norm_v):
 
 
 def _summary(design, paper_lengths, to_paper=None):
-    from origami_sym.cli import _interval_text, evaluate
-
-    from origami_sym.kinematics.interval import mechanism_interval
-
-    interval = mechanism_interval(design)
-    lo, hi = float(interval.theta_minus), float(interval.theta_plus)
+    interval = api.interval(design)
+    lo, hi = interval
     theta = np.linspace(lo, hi, 9)[1:-1]
-    vals, _ = evaluate(design, ["norm_u", "norm_v", "nu", "u_dot_v"], theta)
+    vals = api.evaluate(design, ["norm_u", "norm_v", "nu", "u_dot_v"], theta)
     print(f"== {design.label} {design.parameters}")
     for i, t in enumerate(design.floats, start=1):
         print(f"   t{i}r = [{', '.join(f'{x: .12f}' for x in t)}]")
-    print("   " + _interval_text(interval).replace("\n", "\n   "))
+    print("   " + interval.text().replace("\n", "\n   "))
     param = theta if to_paper is None else to_paper(vals["norm_u"], vals["norm_v"])
     lam_u, lam_v = paper_lengths(param)
     print("   theta        |u|             |v|             nu             paper |u|       paper |v|")
@@ -64,15 +59,13 @@ def _summary(design, paper_lengths, to_paper=None):
 
 def fig9_modes(n=41):
     """The six soft modes of Fig. 9 (Fig:MiuraEggboxExample) with their checks and energies."""
-    from origami_sym.surface.output import compute_mode, run_checks
-
     print("\n== Fig. 9 soft modes (Appendix C 1D solutions; n = %d x %d grid)" % (n, n))
     print("   mode              theta range         Gauss curvature range     energy (eq:MainLim)   checks")
     ok = True
-    for design in (miura(), eggbox()):
+    for design in (api.miura(), api.eggbox()):
         for kind in ("bend", "mixed", "twist"):
-            mode = compute_mode(design, kind, n=(n, n))
-            ch = run_checks(mode)
+            mode = api.soft_mode(design, kind, n=(n, n))
+            ch = api.soft_mode_report(mode)
             K = ch["gauss_curvature"]
             theta = mode.fields["theta"]
             print(f"   {design.label + ' ' + kind:<17} [{theta.min(): .3f}, {theta.max(): .3f}]   "
@@ -85,18 +78,12 @@ def fig9_modes(n=41):
 def recovery_study(levels=(3, 4, 5)):
     """Theorem 2.1 on the bend modes: fitted orders of the corrected and naive constructions
     against the predicted ones, and E_bend -> E_eff (Richardson extrapolation of the last two)."""
-    from origami_sym.barhinge.energy import BarHingeModel
-    from origami_sym.barhinge.study import convergence_study
-    from origami_sym.surface.output import compute_mode
-
     print(f"\n== Theorem 2.1 (recovery sequence of Sec. 4.2), bend modes, l = 2^-{levels[0]} .. 2^-{levels[-1]}")
     print("   mode          ansatz     strain  gap    psi    dist   E_str  (predicted: strain, gap, E_str)   "
           "E_bend extrapolated / E_eff")
     ok = True
-    for design in (miura(), eggbox()):
-        mode = compute_mode(design, "bend", n=(21, 21))
-        model = BarHingeModel()
-        res = convergence_study(mode, list(levels), model)
+    for design in (api.miura(), api.eggbox()):
+        res = api.recovery(design, list(levels), kind="bend")
         rows = res["levels"]
         ratio = (2 * rows[-1]["E_bend"] - rows[-2]["E_bend"]) / res["E_eff"]
         for ansatz in res["ansatzes"]:
@@ -113,8 +100,8 @@ def recovery_study(levels=(3, 4, 5)):
 def default_scene() -> int:
     print("origami-sym default scene: the paper's Miura and Eggbox (Sec. 5.3, eq:ExamplesBravParam)\n")
     errors = [
-        _summary(miura(), paper_miura_lengths),
-        _summary(eggbox(), paper_eggbox_lengths, to_paper=eggbox_paper_parameter),
+        _summary(api.miura(), paper_miura_lengths),
+        _summary(api.eggbox(), paper_eggbox_lengths, to_paper=eggbox_paper_parameter),
     ]
     ok = max(errors) < 1e-10
     modes_ok = fig9_modes()
@@ -129,9 +116,12 @@ SCENES = {"default": default_scene}
 
 
 def run_scene(name: str) -> int:
-    from origami_sym.errors import OrigamiSymError
+    """Run the scene ``name``; its exit status (1 when a check disagrees with the paper)."""
+    import mpmath
+
+    from origami_sym.errors import OptionError
 
     if name not in SCENES:
-        raise OrigamiSymError(f"unknown scene '{name}'; available: {', '.join(SCENES)}")
+        raise OptionError(f"unknown scene '{name}'; available: {', '.join(SCENES)}")
     with mpmath.workdps(30):
         return SCENES[name]()

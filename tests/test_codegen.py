@@ -21,12 +21,18 @@ import sympy as sp
 
 from origami_sym.codegen import generator, load
 from origami_sym.codegen.accuracy import DELTAS, end_thetas, reference, relative_error
-from origami_sym.codegen.cli import main as codegen_main
+from origami_sym.cli import main as _main
 from origami_sym.designs.parse import parse_design
 from origami_sym.errors import IntervalError
 from origami_sym.tensors.graph import DerivationGraph
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def codegen_main(argv):
+    return _main(["generate", *argv])
+
+
 GENERATED = ROOT / "generated"
 EPS = np.finfo(float).eps
 SLUGS = ("miura", "eggbox", "generic")

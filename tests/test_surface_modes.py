@@ -224,16 +224,9 @@ def test_reduced_form_rejects_non_orthogonal(designs):
 
 # -- CLI and files ---------------------------------------------------------------------------------
 def test_cli_soft_mode_writes_files(tmp_path):
-    import argparse
+    from origami_sym.cli import main
 
-    pytest.importorskip("matplotlib")
-    from origami_sym.surface.cli import add_soft_mode_parser, cmd_soft_mode
-
-    parser = argparse.ArgumentParser()
-    sub = parser.add_subparsers(dest="command")
-    add_soft_mode_parser(sub)
-    args = parser.parse_args(["soft-mode", "eggbox()", "--kind", "mixed", "--out", str(tmp_path), "--n", "11", "9"])
-    assert cmd_soft_mode(args) == 0
+    assert main(["soft-mode", "eggbox()", "--kind", "mixed", "--out", str(tmp_path), "--n", "11", "9"]) == 0
     data = np.load(tmp_path / "mode.npz")
     assert data["x"].shape == (11, 9, 2) and data["y_eff"].shape == (11, 9, 3)
     assert data["R_eff"].shape == (11, 9, 3, 3)

@@ -26,9 +26,7 @@ def pattern_in_domain(mode, ell):
     and the in-plane position of its cell (0, 0) centre."""
     dom = mode.domain
     U0 = mode.coeffs.U0  # columns u0~, v0~
-    # lattice coordinates of the domain's edge vectors
-    lam = np.linalg.solve(U0, np.stack([dom.d1, dom.d2], axis=1))
-    L1, L2 = abs(lam[0, 0]) + abs(lam[0, 1]), abs(lam[1, 0]) + abs(lam[1, 1])
+    L1, L2 = lattice_extent(mode)
     M, N = int(np.floor(L1 / ell)) - 1, int(np.floor(L2 / ell)) - 1
     if M < 2 or N < 2:
         raise BarHingeError(f"cell size l = {ell} is too large for the domain (fits {M + 1} x {N + 1} cells; "
@@ -37,6 +35,13 @@ def pattern_in_domain(mode, ell):
     origin = corner + ell * U0 @ np.array([1.0, 1.0])
     t_r = np.array(mode.design.floats, dtype=float)
     return Pattern(float(ell), M, N, t_r), origin
+
+
+def lattice_extent(mode):
+    """(L1, L2): the extent of the mode's domain in lattice coordinates (units of u0~, v0~);
+    the pattern of cell size l has floor(L / l) - 1 cells along each (memory estimates use it)."""
+    lam = np.linalg.solve(mode.coeffs.U0, np.stack([mode.domain.d1, mode.domain.d2], axis=1))
+    return float(abs(lam[0, 0]) + abs(lam[0, 1])), float(abs(lam[1, 0]) + abs(lam[1, 1]))
 
 
 def covered_domain(mode, pattern, origin):

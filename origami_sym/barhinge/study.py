@@ -14,7 +14,6 @@ likewise holds the least-squares slopes of log(value) against log(l) over all le
 
 from __future__ import annotations
 
-import json
 import pathlib
 
 from origami_sym.barhinge.recovery import fitted_order, recover
@@ -29,26 +28,39 @@ EXPECTED = {
 }
 
 
-def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold_dir=None, auxiliary=None):
+def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold_dir=None, auxiliary=None,
+                      on_level=None):
     """Run :func:`recover` for l = 2^-k, k in ``levels``; returns the result dictionary.
-    ``auxiliary``: the solver of eq:theAuxPDE0 for the corrected ansatz (default: the 1D ODE)."""
+    ``auxiliary``: the solver of eq:theAuxPDE0 for the corrected ansatz (default: the 1D ODE).
+    ``on_level(result)`` is called after each level with the result so far (so a caller can
+    write the table as it grows and a killed run keeps what it computed)."""
     E_eff, quad = mode.energy()
     rows = []
     for k in levels:
-        entry = {"level": k, "ell": 2.0 ** -k}
-        for ansatz in ansatzes:
-            r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None, auxiliary=auxiliary)
-            arrays = r.pop("arrays", None)
-            r["abs_E_bend_minus_E_eff"] = abs(r["E_bend"] - E_eff)
-            r["abs_E_bend_minus_E_eff_covered"] = abs(r["E_bend"] - r["E_eff_covered"])
-            if ansatz == ansatzes[0]:
-                entry.update(r)
-                entry["ansatz"] = ansatz
-            else:
-                entry[ansatz] = {key: r[key] for key in r if key not in ("cells", "vertices")}
-            if arrays is not None and ansatz == ansatzes[0]:
-                _write_fold(fold_dir, k, arrays, mode.design.label)
-        rows.append(entry)
+        rows.append(_level(mode, k, model, ansatzes, fold_dir, auxiliary, E_eff))
+        if on_level is not None and len(rows) < len(levels):
+            on_level(_result(mode, rows, model, ansatzes, auxiliary, E_eff, quad))
+    return _result(mode, rows, model, ansatzes, auxiliary, E_eff, quad)
+
+
+def _level(mode, k, model, ansatzes, fold_dir, auxiliary, E_eff):
+    entry = {"level": k, "ell": 2.0 ** -k}
+    for ansatz in ansatzes:
+        r = recover(mode, 2.0 ** -k, model=model, ansatz=ansatz, keep=fold_dir is not None, auxiliary=auxiliary)
+        arrays = r.pop("arrays", None)
+        r["abs_E_bend_minus_E_eff"] = abs(r["E_bend"] - E_eff)
+        r["abs_E_bend_minus_E_eff_covered"] = abs(r["E_bend"] - r["E_eff_covered"])
+        if ansatz == ansatzes[0]:
+            entry.update(r)
+            entry["ansatz"] = ansatz
+        else:
+            entry[ansatz] = {key: r[key] for key in r if key not in ("cells", "vertices")}
+        if arrays is not None and ansatz == ansatzes[0]:
+            _write_fold(fold_dir, k, arrays, mode.design.label)
+    return entry
+
+
+def _result(mode, rows, model, ansatzes, auxiliary, E_eff, quad):
     ells = [r["ell"] for r in rows]
     orders = {}
     for ansatz in ansatzes:
@@ -112,17 +124,26 @@ def markdown_table(result):
     return "\n".join(lines)
 
 
-def write_outputs(out, result):
-    """table.json, table.md and orders.png (log-log, both ansatzes) into directory ``out``."""
+def write_tables(out, result):
+    """table.json (non-finite values as null) and table.md into directory ``out``, each atomically."""
+    from origami_sym.outputs import atomic_write_text, json_dumps
+
+    out = pathlib.Path(out)
+    atomic_write_text(out / "table.json", json_dumps(result))
+    atomic_write_text(out / "table.md", markdown_table(result) + "\n")
+
+
+def write_plot(out, result):
+    """orders.png (log-log, one panel per ansatz) into directory ``out``, atomically."""
+    import io
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "table.json").write_text(json.dumps(result, indent=1))
-    (out / "table.md").write_text(markdown_table(result) + "\n")
+    from origami_sym.outputs import atomic_write_bytes
+
     fig, axes = plt.subplots(1, len(result["ansatzes"]), figsize=(5.5 * len(result["ansatzes"]), 4.5),
                              sharey=True, squeeze=False)
     for ax, ansatz in zip(axes[0], result["ansatzes"]):
@@ -137,5 +158,7 @@ def write_outputs(out, result):
         ax.legend(fontsize=8)
     axes[0][0].set_ylabel("value")
     fig.tight_layout()
-    fig.savefig(out / "orders.png", dpi=120)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=120)
     plt.close(fig)
+    atomic_write_bytes(pathlib.Path(out) / "orders.png", buffer.getvalue())

@@ -1,8 +1,9 @@
-"""Mode presets (Fig. 9 kinds), tolerances, figures and ``write_mode``.
+"""Mode presets (Fig. 9 kinds), tolerances, figures and the mode files.
 
-``write_mode(design, kind, out_dir)`` computes a soft mode of kind "bend", "twist" or
-"mixed", and writes ``mode.png``/``mode.svg`` (surface coloured by Gauss curvature),
-``mode.npz`` and ``checks.json``.
+``compute_mode(design, kind)`` computes a soft mode of kind "bend", "twist" or "mixed";
+``write_mode_files`` writes ``mode.png``/``mode.svg`` (surface coloured by Gauss curvature),
+``mode.npz`` and ``checks.json`` (``origami_sym.soft_mode`` / ``write_soft_mode`` validate the
+options and stage the directory).
 
 mode.npz keys: x (n1,n2,2) reference points; y_eff (n1,n2,3); R_eff (n1,n2,3,3); theta,
 zeta (= d theta/ds), kappa, tau, gauss_curvature (n1,n2); omega_u0, omega_v0 (n1,n2,3);
@@ -12,7 +13,6 @@ along u0~, v0~, eq:effPDE3); s_tilde (2,); U0 (2,2) (columns u0~, v0~).
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 
@@ -153,49 +153,46 @@ def plot_mode(mode, ax, title=None, fig=None, colorbar=True, vlim=None):
 
 
 def save_figure(fig, stem):
+    """``stem``.png (150 dpi) and ``stem``.svg, each written atomically; returns both paths."""
+    import io
+
+    from origami_sym.outputs import atomic_write_bytes
+
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(stem.with_suffix(".png"), dpi=150, bbox_inches="tight")
-    fig.savefig(stem.with_suffix(".svg"), bbox_inches="tight")
-    return [str(stem.with_suffix(".png")), str(stem.with_suffix(".svg"))]
+    paths = []
+    for suffix, options in ((".png", {"dpi": 150}), (".svg", {})):
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=suffix[1:], bbox_inches="tight", **options)
+        paths.append(str(atomic_write_bytes(stem.with_suffix(suffix), buffer.getvalue())))
+    return paths
 
 
 def write_npz(mode, path):
+    """The mode's arrays (keys in the module docstring) as a compressed .npz, atomically."""
+    import io
+
+    from origami_sym.outputs import atomic_write_bytes
+
     f = mode.fields
     c = mode.coeffs.evaluate(f["theta"])
+    buffer = io.BytesIO()
     np.savez_compressed(
-        path, x=mode.x, y_eff=mode.y_eff, R_eff=mode.R_eff, theta=f["theta"], zeta=f["zeta"], kappa=f["kappa"],
+        buffer, x=mode.x, y_eff=mode.y_eff, R_eff=mode.R_eff, theta=f["theta"], zeta=f["zeta"], kappa=f["kappa"],
         tau=f["tau"], gauss_curvature=gauss_curvature_grid(mode), omega_u0=f["omega_u0"], omega_v0=f["omega_v0"],
         dy_du0=np.einsum("...ab,...b->...a", mode.R_eff, c.u), dy_dv0=np.einsum("...ab,...b->...a", mode.R_eff, c.v),
         s_tilde=np.asarray(mode.profile.s_tilde), U0=mode.coeffs.U0)
+    atomic_write_bytes(path, buffer.getvalue())
 
 
-def _jsonable(o):
-    if isinstance(o, dict):
-        return {k: _jsonable(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, np.bool_):
-        return bool(o)
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    return o
+def write_mode_files(mode, checks, directory, figure=True):
+    """mode.npz, checks.json (non-finite values as null) and, with ``figure``, mode.png/mode.svg
+    into ``directory`` (which exists); ``checks["figures"]`` records the figure file names."""
+    from origami_sym.outputs import atomic_write_text, json_dumps
 
-
-def write_mode(design, kind, out_dir, n=(41, 41), hessians=None, figure=True, **overrides):
-    """Compute and write one mode; returns (mode, checks)."""
-    os.environ.setdefault("MPLBACKEND", "Agg")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    mode = compute_mode(design, kind, n=n, hessians=hessians, **overrides)
-    checks = run_checks(mode)
-    checks["params"] = mode.params
-    checks["timings"] = mode.timings
-    checks["design"] = {"label": getattr(design, "label", "vectors"), "t_r": [list(map(float, t)) for t in design.floats]}
+    out = Path(directory)
     write_npz(mode, out / "mode.npz")
     if figure:
+        os.environ.setdefault("MPLBACKEND", "Agg")
         import matplotlib
 
         matplotlib.use("Agg")
@@ -203,12 +200,13 @@ def write_mode(design, kind, out_dir, n=(41, 41), hessians=None, figure=True, **
 
         fig = plt.figure(figsize=(6, 5))
         ax = fig.add_subplot(111, projection="3d")
-        plot_mode(mode, ax, title=f"{checks['design']['label']}: {kind}", fig=fig)
-        checks["figures"] = save_figure(fig, out / "mode")
+        plot_mode(mode, ax, title=f"{checks['design']['label']}: {mode.params.get('kind')}", fig=fig)
+        save_figure(fig, out / "mode")
         plt.close(fig)
-    (out / "checks.json").write_text(json.dumps(_jsonable(checks), indent=1))
-    return mode, checks
+        checks["figures"] = ["mode.png", "mode.svg"]  # beside checks.json (the directory is staged)
+    atomic_write_text(out / "checks.json", json_dumps(checks))
+    return checks
 
 
-__all__ = ["KINDS", "TOLERANCES", "compute_mode", "plot_mode", "run_checks", "save_figure", "write_mode",
+__all__ = ["KINDS", "TOLERANCES", "compute_mode", "plot_mode", "run_checks", "save_figure", "write_mode_files",
            "write_npz"]

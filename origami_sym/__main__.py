@@ -1,0 +1,7 @@
+"""``python -m origami_sym``: the ``origami-sym`` command."""
+
+import sys
+
+from origami_sym.cli import main
+
+sys.exit(main())

@@ -357,29 +357,41 @@ def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessi
     from origami_sym.codegen.generator import BUNDLED, ModuleSpec, generate as _generate, input_hash
     from origami_sym.codegen.quantities import DEFAULT_QUANTITIES
 
-    quantities = tuple(quantities) if quantities else DEFAULT_QUANTITIES
-    check_quantity_names(quantities, allow_interval=False)
+    quantities = tuple(quantities) if quantities else DEFAULT_QUANTITIES  # ModuleSpec checks the names
     if name is not None:
         check_module_name(name)
         if len(designs) != 1:
             raise OptionError("--name needs exactly one DESIGN")
-    if bending_hessian is not None:
-        _hessian(bending_hessian)
-        if not isinstance(bending_hessian, str):
-            raise OptionError("bending_hessian for generate is the text 'H11,H12,H22' (it goes into the header)")
+    if bending_hessian is not None:  # recorded in the header: canonical text, never the user's
+        from origami_sym.designs.hessian import hessian_text
+
+        bending_hessian = hessian_text(_hessian(bending_hessian))
     out = []
     for item in designs or list(BUNDLED):
         if isinstance(item, str) and item in BUNDLED:
             out.append(_generate(ModuleSpec(name or item, BUNDLED[item][0], quantities, bending_hessian)))
             continue
-        text = item if isinstance(item, str) else _design_text(item)
-        d = design(text) if isinstance(item, str) else item
+        d = design(item) if isinstance(item, str) else item
+        text = _canonical_text(item, d)
         slug = name
         if slug is None:
             probe = ModuleSpec("probe", text, quantities, bending_hessian)
             slug = f"{d.label}_{input_hash(probe, d)[:10]}"
         out.append(_generate(ModuleSpec(slug, text, quantities, bending_hessian), d))
     return out
+
+
+def _canonical_text(item, d) -> str:
+    """The DESIGN text recorded in a generated module's header: never the user's raw text.
+
+    A DESIGN call (already parsed safely, so its only strings are "auto"/"check") is
+    re-printed from its syntax tree: comments, newlines and quoting tricks cannot survive.
+    A TOML file or a Design object is recorded as its exact crease vectors."""
+    import ast
+
+    if isinstance(item, str) and not item.strip().lower().endswith(".toml"):
+        return ast.unparse(ast.parse(item.strip(), mode="eval"))
+    return _design_text(d)
 
 
 def _design_text(d) -> str:

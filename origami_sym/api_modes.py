@@ -211,17 +211,19 @@ def _check_levels(levels, mode, fold, memory):
     for k in levels:
         need = estimate_recovery_memory(mode, k, fold)
         if need > memory:
-            fits = [j for j in range(min(levels), k) if estimate_recovery_memory(mode, j, fold) <= memory]
+            fits = [j for j in range(0, min(k, 64)) if estimate_recovery_memory(mode, j, fold) <= memory]
             largest = f"the largest level that fits is {fits[-1]}" if fits else "no level fits"
-            raise OptionError(f"--levels {k}: needs about {_size(need)} of memory, {_size(memory)} available; "
+            raise OptionError(f"--levels {k}: needs {_size(need)} of memory, {_size(memory)} available; "
                               f"{largest}")
     return levels
 
 
-def _size(nbytes):
+def _size(nbytes: int) -> str:
+    if nbytes >= 2**60:  # an exact int beyond any float for level 1075: its order of magnitude
+        return f"about 10^{len(str(nbytes)) - 1} bytes"
     for unit in ("B", "KB", "MB", "GB", "TB", "PB"):
         if nbytes < 1024 or unit == "PB":
-            return f"{nbytes:.3g} {unit}" if nbytes < 1e18 else f"{nbytes:.2e} B"
+            return f"about {nbytes:.3g} {unit}"
         nbytes /= 1024
     return f"{nbytes:.3g} PB"
 

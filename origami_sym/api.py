@@ -172,15 +172,13 @@ def check_quantity_names(names: Sequence[str], allow_interval: bool = True) -> l
 
 
 def theta_values(values: Any) -> np.ndarray:
-    """theta as a float array: numbers, or safe expression strings such as ``"pi/12"``."""
+    """theta as a float array of the same shape: numbers, or safe expression strings (``"pi/12"``)."""
     import numpy as np
     import sympy as sp
 
     from origami_sym.designs.parse import parse_expression
 
-    if isinstance(values, str) or not hasattr(values, "__len__") and not hasattr(values, "shape"):
-        values = [values]
-    arr = np.asarray(values, dtype=object)
+    arr = np.asarray(values, dtype=object)  # a scalar stays 0-d: the result has theta's shape
     out = np.empty(arr.shape, dtype=float)
     for index, value in np.ndenumerate(arr):
         if isinstance(value, str):

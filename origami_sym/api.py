@@ -449,7 +449,9 @@ from origami_sym.api_modes import (  # noqa: E402  (the second half of the front
     check_output_dir,
     estimate_recovery_memory,
     recovery,
+    recovery_options,
     soft_mode,
+    soft_mode_options,
     soft_mode_report,
     write_soft_mode,
 )
@@ -458,5 +460,5 @@ __all__ = ["INTERNAL_NODES", "KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyRepo
            "check_generated", "check_module_name", "check_output_dir", "check_quantity_names", "closed_form",
            "default_generated_dir", "design", "design_summary", "eggbox", "estimate_recovery_memory", "evaluate",
            "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery",
-           "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
+           "recovery_options", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report", "theta_values", "vectors", "verify",
            "write_generated", "write_soft_mode"]

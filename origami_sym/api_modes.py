@@ -104,27 +104,35 @@ def _domain(domain):
     return kind, bounds[:2], bounds[2:]
 
 
-def soft_mode(d: Design, kind: str = "bend", *, n: Sequence[int] = (41, 41), bending_hessian: Any = None,
-              direction: Any = "v", theta0: Any = None, zeta0: Any = None, kappa0: Any = None, tau0: Any = None,
-              domain: Any = None, rtol: float = 1e-12, reduced: bool = False) -> SoftMode:
-    """A 1D soft mode of the surface theory (Appendix C; Fig. 9 for the presets).
-
-    The fields depend on s = x . s~ only (``direction`` 'v' = v0~^r as in the paper, 'u', or two
-    numbers); ``theta0, zeta0, kappa0, tau0`` are the initial data at s = 0 (default: the
-    preset of ``kind``). The result has ``x``, ``y_eff``, ``R_eff``, ``fields["theta"]``, and
-    ``checks()`` / ``energy()`` (eq:MainLim)."""
-    from origami_sym.surface.output import compute_mode
+def soft_mode_options(kind: str = "bend", *, n: Sequence[int] = (41, 41), bending_hessian: Any = None,
+                      direction: Any = "v", theta0: Any = None, zeta0: Any = None, kappa0: Any = None,
+                      tau0: Any = None, domain: Any = None, rtol: float = 1e-12, reduced: bool = False) -> dict:
+    """The options of :func:`soft_mode`, validated and normalised (cheap: call it before parsing a
+    design, so a bad option is reported at once)."""
+    from origami_sym.designs.hessian import parse_hessian
 
     if kind not in KINDS:
         raise OptionError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
-    from origami_sym.designs.hessian import parse_hessian
+    out = {"kind": kind, "n": _grid(n), "hessians": parse_hessian(bending_hessian),
+           "direction": _direction(direction), "domain": _domain(domain),
+           "rtol": _finite(rtol, "--rtol", lo=1e-14, hi=1e-2), "reduced": bool(reduced)}
+    out.update({k: _number(v, f"--{k}") for k, v in
+                (("theta0", theta0), ("zeta0", zeta0), ("kappa0", kappa0), ("tau0", tau0))})
+    return out
 
-    hess = parse_hessian(bending_hessian)
-    rtol = _finite(rtol, "--rtol", lo=1e-14, hi=1e-2)
-    params = {k: _number(v, f"--{k}") for k, v in
-              (("theta0", theta0), ("zeta0", zeta0), ("kappa0", kappa0), ("tau0", tau0))}
-    return compute_mode(d, kind, n=_grid(n), hessians=hess, direction=_direction(direction), domain=_domain(domain),
-                        rtol=rtol, reduced=bool(reduced), **params)
+
+def soft_mode(d: Design, kind: str = "bend", **options: Any) -> SoftMode:
+    """A 1D soft mode of the surface theory (Appendix C; Fig. 9 for the presets).
+
+    Options (:func:`soft_mode_options`): ``n`` grid points, ``bending_hessian``, ``direction``
+    of s~ ('v' = v0~^r as in the paper, 'u', or two numbers), initial data ``theta0, zeta0,
+    kappa0, tau0`` at s = 0 (default: the preset of ``kind``), ``domain``, ``rtol``,
+    ``reduced``. The result has ``x``, ``y_eff``, ``R_eff``, ``fields["theta"]``, and
+    ``checks()`` / ``energy()`` (eq:MainLim)."""
+    from origami_sym.surface.output import compute_mode
+
+    opts = soft_mode_options(kind, **options)
+    return compute_mode(d, opts.pop("kind"), n=opts.pop("n"), hessians=opts.pop("hessians"), **opts)
 
 
 def soft_mode_report(mode: SoftMode) -> dict:
@@ -197,7 +205,18 @@ def estimate_recovery_memory(mode: SoftMode, level: int, fold: bool = False) -> 
     return BASE_BYTES + per * _vertices(lattice_extent(mode), level)
 
 
-def _check_levels(levels, mode, fold, memory):
+def recovery_options(levels: Sequence[int] = (3, 4, 5, 6), *, ansatz: str = "both", auxiliary: str = "1d",
+                     grid_n: int = 17, alpha_s: float = -3.0, alpha_f: float = 1.0, bending_hessian: Any = None,
+                     out: Any = None, fold_dir: Any = None) -> dict:
+    """The options of :func:`recovery` that need no soft mode, validated (output locations
+    included) and normalised, with the bar-and-hinge ``model`` (eq:alphaAssumptions checked);
+    the memory check of the levels needs the mode and comes later."""
+    import numpy as np
+
+    from origami_sym.barhinge.energy import BarHingeModel
+    from origami_sym.designs.hessian import parse_hessian
+    from origami_sym.tensors.bending import hessians
+
     try:
         levels = [int(k) for k in levels]
     except (TypeError, ValueError):
@@ -207,6 +226,22 @@ def _check_levels(levels, mode, fold, memory):
     if len(set(levels)) != len(levels):
         raise OptionError(f"--levels {' '.join(map(str, levels))}: repeated level; an order is fitted from "
                           ">= 2 distinct levels")
+    if ansatz not in ("both", "corrected", "naive"):
+        raise OptionError(f"ansatz must be both, corrected or naive, got {ansatz!r}")
+    if auxiliary not in ("1d", "grid"):
+        raise OptionError(f"auxiliary must be '1d' or 'grid', got {auxiliary!r}")
+    grid_n = int(grid_n)
+    if auxiliary == "grid" and not 3 <= grid_n <= 257:
+        raise OptionError(f"--grid-n {grid_n}: the grid solver needs 3 <= N <= 257 Chebyshev points per direction")
+    hess = parse_hessian(bending_hessian)
+    model = BarHingeModel(alpha_s=_finite(alpha_s, "--alpha-s"), alpha_f=_finite(alpha_f, "--alpha-f"),
+                          bending_hessians=np.stack([np.array(H.tolist(), dtype=float) for H in hessians(hess)]))
+    return {"levels": levels, "grid_n": grid_n, "model": model,
+            "out": check_output_dir(out, "--out") if out is not None else None,
+            "fold_dir": check_output_dir(fold_dir, "--fold-dir") if fold_dir is not None else None}
+
+
+def _check_levels(levels, mode, fold, memory):
     memory = available_memory() if memory is None else memory
     for k in levels:
         need = estimate_recovery_memory(mode, k, fold)
@@ -244,28 +279,11 @@ def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *,
     estimated memory exceeds ``memory`` (default: what the machine has available) are refused
     before any work.
     """
-    import numpy as np
-
-    from origami_sym.barhinge.energy import BarHingeModel
-    from origami_sym.designs.hessian import parse_hessian
-    from origami_sym.tensors.bending import hessians
-
-    if ansatz not in ("both", "corrected", "naive"):
-        raise OptionError(f"ansatz must be both, corrected or naive, got {ansatz!r}")
-    if auxiliary not in ("1d", "grid"):
-        raise OptionError(f"auxiliary must be '1d' or 'grid', got {auxiliary!r}")
-    alpha_s = _finite(alpha_s, "--alpha-s")
-    alpha_f = _finite(alpha_f, "--alpha-f")
-    grid_n = int(grid_n)
-    if auxiliary == "grid" and not 3 <= grid_n <= 257:
-        raise OptionError(f"--grid-n {grid_n}: the grid solver needs 3 <= N <= 257 Chebyshev points per direction")
-    hess = parse_hessian(bending_hessian)
-    out_dir = check_output_dir(out, "--out") if out is not None else None
-    fold_path = check_output_dir(fold_dir, "--fold-dir") if fold_dir is not None else None
-    model = BarHingeModel(alpha_s=alpha_s, alpha_f=alpha_f,
-                          bending_hessians=np.stack([np.array(H.tolist(), dtype=float) for H in hessians(hess)]))
+    opts = recovery_options(levels, ansatz=ansatz, auxiliary=auxiliary, grid_n=grid_n, alpha_s=alpha_s,
+                            alpha_f=alpha_f, bending_hessian=bending_hessian, out=out, fold_dir=fold_dir)
+    model, out_dir, fold_path, grid_n = opts["model"], opts["out"], opts["fold_dir"], opts["grid_n"]
     mode = source if hasattr(source, "y_eff") else soft_mode(source, kind, n=(21, 21), bending_hessian=bending_hessian)
-    levels = _check_levels(levels, mode, fold_path is not None, memory)
+    levels = _check_levels(opts["levels"], mode, fold_path is not None, memory)
     ansatzes = ("corrected", "naive") if ansatz == "both" else (ansatz,)
     solver = None
     if auxiliary == "grid" and "corrected" in ansatzes:
@@ -298,4 +316,4 @@ def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path):
 
 
 __all__ = ["KINDS", "MAX_GRID_POINTS", "available_memory", "check_output_dir", "estimate_recovery_memory",
-           "recovery", "soft_mode", "soft_mode_report", "write_soft_mode"]
+           "recovery", "recovery_options", "soft_mode", "soft_mode_options", "soft_mode_report", "write_soft_mode"]

@@ -174,7 +174,7 @@ class StagedDirectory:
             parts.append("replaced " + ", ".join(self.replaced))
         if self.removed:
             parts.append("removed stale " + ", ".join(self.removed))
-        return f" ({'; '.join(parts)} in {self.target})" if parts else ""
+        return f"{'; '.join(parts)} in {self.target}" if parts else ""
 
 
 __all__ = ["StagedDirectory", "atomic_write_bytes", "atomic_write_text", "check_output_dir", "check_output_file",

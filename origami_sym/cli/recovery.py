@@ -40,10 +40,11 @@ def run(args) -> int:
     from origami_sym import api
     from origami_sym.barhinge.study import markdown_table
 
-    d = api.design(args.design)
-    result = api.recovery(d, args.levels or [3, 4, 5, 6], kind=args.kind, ansatz=args.ansatz,
-                          auxiliary=args.auxiliary, grid_n=args.grid_n, alpha_s=args.alpha_s, alpha_f=args.alpha_f,
-                          bending_hessian=args.bending_hessian, out=args.out, fold_dir=args.fold_dir)
+    options = dict(ansatz=args.ansatz, auxiliary=args.auxiliary, grid_n=args.grid_n, alpha_s=args.alpha_s,
+                   alpha_f=args.alpha_f, bending_hessian=args.bending_hessian, out=args.out, fold_dir=args.fold_dir)
+    levels = args.levels or [3, 4, 5, 6]
+    api.recovery_options(levels, **options)  # before the design and the mode: a bad option loses no time
+    result = api.recovery(api.design(args.design), levels, kind=args.kind, **options)
     output = result.pop("output", None)
     if args.json:
         print_json(result)

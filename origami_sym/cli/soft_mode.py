@@ -34,11 +34,14 @@ def add_parser(sub):
 def run(args) -> int:
     from origami_sym import api
 
-    api.check_output_dir(args.out, "--out")  # before any work: a bad --out loses nothing
+    # every option first (cheap), then the design, then the work: a bad option loses no time
+    api.check_output_dir(args.out, "--out")
+    options = dict(n=args.n, bending_hessian=args.bending_hessian, direction=args.direction, theta0=args.theta0,
+                   zeta0=args.zeta0, kappa0=args.kappa0, tau0=args.tau0, domain=args.domain, rtol=args.rtol,
+                   reduced=args.reduced)
+    api.soft_mode_options(args.kind, **options)
     d = api.design(args.design)
-    mode = api.soft_mode(d, args.kind, n=args.n, bending_hessian=args.bending_hessian, direction=args.direction,
-                         theta0=args.theta0, zeta0=args.zeta0, kappa0=args.kappa0, tau0=args.tau0,
-                         domain=args.domain, rtol=args.rtol, reduced=args.reduced)
+    mode = api.soft_mode(d, args.kind, **options)
     checks, replaced = api.write_soft_mode(mode, args.out, figure=not args.no_figure)
     failed = [k for k, v in checks["verdict"].items() if not v["pass"]]
     if args.json:
@@ -51,7 +54,7 @@ def run(args) -> int:
     print(f"checks: {'all passed' if checks['all_passed'] else 'FAILED'}; wrote {args.out}/mode.npz, checks.json"
           + (", mode.png, mode.svg" if not args.no_figure else ""))
     if replaced:
-        note(f"note:{replaced}")
+        note(f"note: {replaced}")
     if failed:
         import json
 

@@ -233,8 +233,13 @@ def recovery_options(levels: Sequence[int] = (3, 4, 5, 6), *, ansatz: str = "bot
     grid_n = int(grid_n)
     if auxiliary == "grid" and not 3 <= grid_n <= 257:
         raise OptionError(f"--grid-n {grid_n}: the grid solver needs 3 <= N <= 257 Chebyshev points per direction")
+    alpha_s, alpha_f = _finite(alpha_s, "--alpha-s"), _finite(alpha_f, "--alpha-f")
+    if not -4 < alpha_s < -2:
+        raise OptionError(f"--alpha-s: alpha_s must lie in (-4, -2) (eq:alphaAssumptions), got {alpha_s:g}")
+    if alpha_f <= 0:
+        raise OptionError(f"--alpha-f: alpha_f must be > 0 (eq:alphaAssumptions), got {alpha_f:g}")
     hess = parse_hessian(bending_hessian)
-    model = BarHingeModel(alpha_s=_finite(alpha_s, "--alpha-s"), alpha_f=_finite(alpha_f, "--alpha-f"),
+    model = BarHingeModel(alpha_s=alpha_s, alpha_f=alpha_f,
                           bending_hessians=np.stack([np.array(H.tolist(), dtype=float) for H in hessians(hess)]))
     return {"levels": levels, "grid_n": grid_n, "model": model,
             "out": check_output_dir(out, "--out") if out is not None else None,

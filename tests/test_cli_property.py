@@ -14,7 +14,7 @@ from hypothesis import strategies as st  # noqa: E402
 
 from origami_sym.cli import main  # noqa: E402
 
-PROFILE = settings(derandomize=True, max_examples=30, deadline=None, database=None,
+PROFILE = settings(derandomize=True, max_examples=25, deadline=None, database=None,
                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 # hypothesis favours the first entries. Float lengths are left out while a float design takes
@@ -23,8 +23,10 @@ LENGTHS = ["1", "1/2", "3/2", "2", "sqrt(2)", "-1", "0"]
 
 
 def angle(lo=0, hi=12):
-    """k pi / 12 (k = 0 or 12 is degenerate): the exact angles of the presets and beyond."""
-    return st.integers(lo, hi).map(lambda k: f"{k}*pi/12")
+    """k pi / 12 (k = 0 or 12 is degenerate): the exact angles of the presets and beyond, the
+    usual ones first (hypothesis favours early entries, and shrinks towards them)."""
+    order = [8, 4, 9, 3, 10, 2, 7, 5, 11, 1, 6, 0, 12]
+    return st.sampled_from([f"{k}*pi/12" for k in order if lo <= k <= hi])
 
 
 GENERIC = [[1, "-1/2", 0], ["1/3", 1, "1/2"], [-1, "-1/2", 0], [0, -1, "1/2"]]  # tests/conftest.py

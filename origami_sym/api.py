@@ -22,6 +22,8 @@ import math
 import os
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from origami_sym.errors import OptionError, ParseError
@@ -328,7 +330,7 @@ def check_module_name(name: str, what: str = "--name") -> str:
 
 
 def generate(d: Design | str, quantities: Sequence[str] | None = None, name: str | None = None,
-             bending_hessian: str | None = None, output_dir: str | os.PathLike | None = None):
+             bending_hessian: str | None = None, output_dir: str | os.PathLike | None = None) -> ModuleType:
     """Generate, write and load a NumPy module of ``quantities`` for ``d`` (no SymPy at call time).
 
     ``d`` is a design, DESIGN text or a bundled name (miura, eggbox, generic); the module goes to
@@ -340,14 +342,12 @@ def generate(d: Design | str, quantities: Sequence[str] | None = None, name: str
     return load(module.spec.slug, directory=path.parent, reload=True)
 
 
-def default_generated_dir():
+def default_generated_dir() -> Path:
     """The checkout's ``generated/`` (next to pyproject.toml), else ./generated."""
-    import pathlib
-
     from origami_sym.codegen.loader import repo_generated_dir
 
     repo = repo_generated_dir()
-    return repo if (repo.parent / "pyproject.toml").is_file() else pathlib.Path.cwd() / "generated"
+    return repo if (repo.parent / "pyproject.toml").is_file() else Path.cwd() / "generated"
 
 
 def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessian=None) -> list:
@@ -400,7 +400,7 @@ def _design_text(d) -> str:
     return f"vectors({rows})"
 
 
-def write_generated(module, output_dir=None):
+def write_generated(module, output_dir: str | os.PathLike | None = None) -> Path:
     """Write one generated module atomically into ``output_dir``; returns the path."""
     from origami_sym.outputs import atomic_write_text, check_output_dir
 
@@ -416,11 +416,9 @@ def check_generated(directory=None, designs: Sequence = (), quantities=None, nam
     directory whose header records a design is regenerated, plus the bundled ones; every other
     ``.py`` file is returned as unaccounted for (an edited module with its header stripped
     must not pass)."""
-    import pathlib
-
     from origami_sym.codegen import generator
 
-    directory = pathlib.Path(directory) if directory is not None else default_generated_dir()
+    directory = Path(directory) if directory is not None else default_generated_dir()
     if directory.exists() and not directory.is_dir():
         raise OptionError(f"--output-dir {directory}: is an existing file, not a directory")
     if designs:

@@ -1,7 +1,7 @@
 """Code generation: fast NumPy modules (and mpmath twins) of the derived quantities.
 
 ``origami-sym generate [DESIGN ...] [--quantity NAME ...] [--check]`` (or
-``python -m origami_sym.codegen``) writes ``generated/<slug>.py``; ``load(slug)`` imports
+``python -m origami_sym generate``) writes ``generated/<slug>.py``; ``load(slug)`` imports
 one without importing SymPy. The generator itself (:mod:`origami_sym.codegen.generator`)
 needs SymPy and is imported lazily: ``from origami_sym.codegen import generate`` works,
 but ``import origami_sym.codegen`` alone (as used by ``load``) stays light.

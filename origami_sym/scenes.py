@@ -108,7 +108,8 @@ def default_scene() -> int:
     theorem_ok = recovery_study()
     print("\nresult:", "agrees with the paper" if ok else "DISAGREES with the paper",
           "| Fig. 9 modes:", "all checks pass" if modes_ok else "SOME CHECKS FAIL",
-          "| Theorem 2.1:", "orders as predicted" if theorem_ok else "ORDERS OFF")
+          "| Theorem 2.1:", "strain and gap orders within 0.3 of the predicted, extrapolated E_bend within 0.5 % of "
+          "E_eff (l = 2^-3 .. 2^-5 is pre-asymptotic for the Miura)" if theorem_ok else "ORDERS OFF the 0.3 band")
     return 0 if ok and modes_ok and theorem_ok else 1
 
 

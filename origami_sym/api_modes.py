@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from origami_sym.errors import OptionError
@@ -271,7 +271,8 @@ def _size(nbytes: int) -> str:
 def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *, kind: str = "bend",
              ansatz: str = "both", auxiliary: str = "1d", grid_n: int = 17, alpha_s: float = -3.0,
              alpha_f: float = 1.0, bending_hessian: Any = None, out: str | os.PathLike | None = None,
-             fold_dir: str | os.PathLike | None = None, memory: int | None = None) -> dict:
+             fold_dir: str | os.PathLike | None = None, memory: int | None = None,
+             progress: Callable[[dict], None] | None = None) -> dict:
     """Theorem 2.1 numerically: origami deformations of Sec. 4.2 for l = 2^-K, K in ``levels``.
 
     ``source`` is a soft mode (:func:`soft_mode`) or a design (then its ``kind`` mode on a 21 x 21
@@ -282,7 +283,7 @@ def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *,
     level and orders.png at the end (staged; a failed run keeps the completed levels in the
     staging directory, named in the error); ``fold_dir`` FOLD files per level. Levels whose
     estimated memory exceeds ``memory`` (default: what the machine has available) are refused
-    before any work.
+    before any work. ``progress(row)`` is called after each level with its table row.
     """
     opts = recovery_options(levels, ansatz=ansatz, auxiliary=auxiliary, grid_n=grid_n, alpha_s=alpha_s,
                             alpha_f=alpha_f, bending_hessian=bending_hessian, out=out, fold_dir=fold_dir)
@@ -295,21 +296,27 @@ def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *,
         from origami_sym.barhinge.auxiliary_grid import AuxiliaryGrid
 
         solver = AuxiliaryGrid.from_mode(mode, n=(grid_n, grid_n))
-    return _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path)
+    return _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progress)
 
 
-def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path):
+def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progress):
     from origami_sym.barhinge.study import convergence_study, write_plot, write_tables
     from origami_sym.outputs import StagedDirectory
 
+    def on_level(partial):
+        if progress is not None:
+            progress(partial["levels"][-1])
+        if out_dir is not None:
+            write_tables(stage.path, partial)
+
     if out_dir is None:
-        return convergence_study(mode, levels, model, ansatzes=ansatzes, fold_dir=fold_path, auxiliary=solver)
+        return convergence_study(mode, levels, model, ansatzes=ansatzes, fold_dir=fold_path, auxiliary=solver,
+                                 on_level=on_level)
     stage = StagedDirectory(out_dir, owned=RECOVERY_FILES.__contains__, keep_on_error=True)
     try:
         with stage:
             result = convergence_study(mode, levels, model, ansatzes=ansatzes, fold_dir=fold_path,
-                                       auxiliary=solver, on_level=lambda partial: write_tables(stage.path, partial))
-            write_tables(stage.path, result)
+                                       auxiliary=solver, on_level=on_level)  # tables after each level
             write_plot(stage.path, result)
             stage.publish()
     except BaseException as exc:

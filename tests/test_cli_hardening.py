@@ -415,3 +415,15 @@ def test_no_module_outside_cli_imports_the_cli():
             if any(n == "origami_sym.cli" or n.startswith("origami_sym.cli.") for n in names):
                 offenders.append(str(rel))
     assert offenders == []
+
+
+def test_recovery_reports_progress_per_level_through_the_api():
+    rows = []
+    result = api.recovery(api.eggbox(), [3, 4], ansatz="naive", progress=rows.append)
+    assert [r["level"] for r in rows] == [3, 4] and rows == result["levels"]
+
+
+def test_recovery_progress_is_silent_without_a_terminal(capsys):
+    """Under pytest stderr is not a TTY: nothing extra beside the result."""
+    code, out, err = run(capsys, "recovery", "eggbox()", "--levels", "3", "--ansatz", "naive")
+    assert code == 0 and err == "" and "2^-3" in out

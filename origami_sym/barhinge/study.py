@@ -38,9 +38,10 @@ def convergence_study(mode, levels, model, ansatzes=("corrected", "naive"), fold
     rows = []
     for k in levels:
         rows.append(_level(mode, k, model, ansatzes, fold_dir, auxiliary, E_eff))
-        if on_level is not None and len(rows) < len(levels):
-            on_level(_result(mode, rows, model, ansatzes, auxiliary, E_eff, quad))
-    return _result(mode, rows, model, ansatzes, auxiliary, E_eff, quad)
+        result = _result(mode, rows, model, ansatzes, auxiliary, E_eff, quad)
+        if on_level is not None:
+            on_level(result)
+    return result
 
 
 def _level(mode, k, model, ansatzes, fold_dir, auxiliary, E_eff):

@@ -36,6 +36,21 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def _progress(args):
+    """One line per level on stderr, only for a person watching (a TTY) and never with --json."""
+    import sys
+    import time
+
+    if args.json or not sys.stderr.isatty():
+        return None
+    start = time.perf_counter()
+
+    def report(row):
+        note(f"level {row['level']} done: {row['vertices']:,} vertices, {time.perf_counter() - start:.1f} s")
+
+    return report
+
+
 def run(args) -> int:
     from origami_sym import api
     from origami_sym.barhinge.study import markdown_table
@@ -44,7 +59,7 @@ def run(args) -> int:
                    alpha_f=args.alpha_f, bending_hessian=args.bending_hessian, out=args.out, fold_dir=args.fold_dir)
     levels = args.levels or [3, 4, 5, 6]
     api.recovery_options(levels, **options)  # before the design and the mode: a bad option loses no time
-    result = api.recovery(api.design(args.design), levels, kind=args.kind, **options)
+    result = api.recovery(api.design(args.design), levels, kind=args.kind, progress=_progress(args), **options)
     output = result.pop("output", None)
     if args.json:
         print_json(result)

@@ -427,3 +427,15 @@ def test_recovery_progress_is_silent_without_a_terminal(capsys):
     """Under pytest stderr is not a TTY: nothing extra beside the result."""
     code, out, err = run(capsys, "recovery", "eggbox()", "--levels", "3", "--ansatz", "naive")
     assert code == 0 and err == "" and "2^-3" in out
+
+
+def test_run_json_is_one_object_with_the_scene_results(capsys):
+    import numpy as np
+
+    code, out, err = run(capsys, "run", "--json")
+    data = json.loads(out)
+    assert code == 0 and err == "" and data["agrees_with_paper"] and data["fig9_all_passed"]
+    assert len(data["fig9_modes"]) == 6 and {r["ansatz"] for r in data["theorem_2_1"]} == {"corrected", "naive"}
+    miura = data["mechanisms"][0]
+    theta = np.array(miura["theta"])
+    assert np.allclose(miura["norm_u"], np.sqrt(3) * np.cos((theta + np.pi / 6) / 2), rtol=1e-12)  # eq:ExamplesBravParam

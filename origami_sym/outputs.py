@@ -133,6 +133,8 @@ class StagedDirectory:
         self.owned = owned
         self.keep_on_error = keep_on_error
         parent = Path(os.path.abspath(self.target)).parent
+        # the ancestors this command creates, removed again if it fails (a failed run leaves nothing)
+        self._created = [p for p in (parent, *parent.parents) if not p.exists()]
         parent.mkdir(parents=True, exist_ok=True)
         self.path = Path(tempfile.mkdtemp(prefix=f"{self.target.name or 'out'}.partial-", dir=parent))
         self.replaced: list[str] = []
@@ -146,6 +148,11 @@ class StagedDirectory:
             if self.keep_on_error and any(self.path.iterdir()):
                 return False
             shutil.rmtree(self.path, ignore_errors=True)
+            for directory in self._created:  # innermost first
+                try:
+                    directory.rmdir()
+                except OSError:
+                    break
         return False
 
     def publish(self) -> Path:

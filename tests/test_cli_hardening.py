@@ -439,3 +439,24 @@ def test_run_json_is_one_object_with_the_scene_results(capsys):
     miura = data["mechanisms"][0]
     theta = np.array(miura["theta"])
     assert np.allclose(miura["norm_u"], np.sqrt(3) * np.cos((theta + np.pi / 6) / 2), rtol=1e-12)  # eq:ExamplesBravParam
+
+
+def test_failed_run_into_new_nested_directories_leaves_no_empty_parents(tmp_path):
+    from origami_sym.outputs import StagedDirectory
+
+    target = tmp_path / "a" / "b" / "out"
+    with pytest.raises(RuntimeError), StagedDirectory(target, owned=lambda name: True) as stage:
+        (stage.path / "x.txt").write_text("partial")
+        raise RuntimeError("failed midway")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_staged_directory_appears_at_once_when_new(tmp_path):
+    from origami_sym.outputs import StagedDirectory
+
+    with StagedDirectory(tmp_path / "new" / "out", owned=lambda name: True) as stage:
+        (stage.path / "x.txt").write_text("done")
+        assert not (tmp_path / "new" / "out").exists()  # nothing visible until publish
+        stage.publish()
+    assert (tmp_path / "new" / "out" / "x.txt").read_text() == "done" and stage.summary() == ""
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == ["out"]

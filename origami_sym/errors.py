@@ -55,3 +55,13 @@ class FoldError(OrigamiSymError, ValueError):
     """A FOLD file cannot be read or written: bad JSON types, a topology that is not a
     parallelogram grid, inconsistent indices, or a file larger than the bound; the message
     names the property (e.g. ``faces_vertices[12]``) and what is wrong with it."""
+
+
+class OutputError(OrigamiSymError, ValueError):
+    """An output location cannot be used (empty, an existing file where a directory is wanted,
+    not writable, a pseudo file system); raised before any computation starts."""
+
+
+class OptionError(OrigamiSymError, ValueError):
+    """An option value out of its range (non-finite, too large, too few levels ...); the message
+    names the option as the user wrote it."""

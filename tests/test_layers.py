@@ -15,7 +15,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "origami_sym"
 
 # bottom to top; a unit may import only units at or below its own place
-LAYERS = ("errors", "outputs", "progress", "algebra", "designs", "kinematics", "tensors", "identities", "codegen",
+LAYERS = ("version", "errors", "outputs", "progress", "algebra", "designs", "kinematics", "tensors", "identities", "codegen",
           "surface", "barhinge", "recovery", "relax", "plate", "sweep", "testing", "api", "scenes", "cli",
           "__main__", "__init__")
 RANK = {name: i for i, name in enumerate(LAYERS)}
@@ -32,6 +32,11 @@ def _unit(module):
     return "__init__" if len(parts) == 1 else parts[1]
 
 
+def _is_module(name):
+    base = PACKAGE.parent / name.replace(".", "/")
+    return base.with_suffix(".py").exists() or (base / "__init__.py").exists()
+
+
 def _imports(path, module):
     """Absolute names of every origami_sym module ``path`` imports (relative ones resolved)."""
     is_package = path.name == "__init__.py"
@@ -46,11 +51,16 @@ def _imports(path, module):
                 target = ".".join(base + ([node.module] if node.module else []))
             else:
                 target = node.module or ""
-            out.add(target)
-            # from origami_sym.x import y: y may itself be a module
-            out.update(f"{target}.{a.name}" for a in node.names
-                       if (PACKAGE.parent / (f"{target}.{a.name}".replace(".", "/") + ".py")).exists()
-                       or (PACKAGE.parent / f"{target}.{a.name}".replace(".", "/") / "__init__.py").exists())
+            # from origami_sym.x import y: y may itself be a module; a name that is not a module
+            # is taken from origami_sym.x itself
+            for a in node.names:
+                sub = f"{target}.{a.name}"
+                if _is_module(sub):
+                    out.add(sub)
+                    if target != "origami_sym":  # importing a subpackage runs its __init__ too
+                        out.add(target)
+                else:
+                    out.add(target)
     return {n for n in out if n == "origami_sym" or n.startswith("origami_sym.")}
 
 
@@ -125,6 +135,6 @@ def _graph_keys():
 
 def test_documented_order_matches():
     doc = (PACKAGE / "__init__.py").read_text(encoding="utf-8")
-    found = [name for name in LAYERS[:-2] if re.search(rf"\b{name}\b", doc)]
-    positions = [doc.index(name) for name in found]
-    assert positions == sorted(positions), "origami_sym/__init__.py lists the layers in another order"
+    block = doc.split("Layers, bottom to top", 1)[1].split("::", 1)[1].split('"""', 1)[0]
+    documented = [w.strip() for w in block.replace("\n", " ").split("<")]
+    assert documented == list(LAYERS[:-2]), "origami_sym/__init__.py documents another layer order"

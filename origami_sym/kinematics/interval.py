@@ -27,14 +27,10 @@ from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.designs.design import TRIPLES, Design
 from origami_sym.kinematics.endpoints import REASONS, Endpoint, MechanismInterval  # noqa: F401 (re-exported)
 from origami_sym.kinematics.interval_numeric import numeric_interval
-from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
+from origami_sym.kinematics.tiers import exact_tier_unavailable_reason
 
 _DPS = 60
 _ZERO_TOL = mpmath.mpf(10) ** (-45)
-
-# the exact-tower stand-in of a design outside the exact tier (numeric evaluation only);
-# kept under its old name for the callers in origami_sym.cli
-_rationalized = rationalized
 
 
 def mechanism_interval(design: Design) -> MechanismInterval:

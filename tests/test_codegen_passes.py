@@ -106,12 +106,12 @@ def test_template_names_every_block_once():
 def test_header_refuses_unsafe_design_text(payload):
     spec = ModuleSpec("evil", "miura()")
     with pytest.raises(ValueError, match="safe single line"):
-        header_lines(spec, payload, "0" * 64, sp.__version__)
+        header_lines(spec, payload, "0" * 64, sp.__version__, "1" * 64)
 
 
 def test_header_round_trips_to_the_spec():
     spec = ModuleSpec("mine", BUNDLED["generic"][0], ("u", "nu"), "2,0,1")
-    lines = header_lines(spec, spec.design, "0" * 64, sp.__version__)
+    lines = header_lines(spec, spec.design, "0" * 64, sp.__version__, "1" * 64)
     path = pathlib.Path(__file__).parent / "_header_probe.tmp"
     try:
         path.write_text("\n".join(lines) + "\n")

@@ -84,11 +84,15 @@ def sector_angles(angles: Sequence, lengths: Sequence = (1, 1, 1, 1), fold: Any 
 
 
 def design_summary(d: Design) -> dict:
-    """The design as JSON-ready data (label, parameters, t_r floats and exact strings)."""
+    """The design as JSON-ready data (label, parameters, t_r floats and exact strings, and the
+    design signature that keys caches and generated headers)."""
     exact = d.exact_strings() if d.exact else None
     if exact is not None and max(len(x) for row in exact for x in row) > 400:
         exact = None  # deeply nested radicals after framing: report the source vertex
-    out = {"label": d.label, "parameters": d.parameters, "t_r": d.floats, "t_r_exact": exact, "exact": d.exact}
+    from origami_sym.designs.signature import design_signature
+
+    out = {"label": d.label, "parameters": d.parameters, "t_r": d.floats, "t_r_exact": exact, "exact": d.exact,
+           "signature": design_signature(d)}
     if d.source is not None:
         out["source_vertex_exact"] = [[str(x) for x in t] for t in d.source]
         out["frame"] = "source vertex rotated by to_bravais_frame (u0 along +e1, u0 x v0 along +e3)"

@@ -14,7 +14,15 @@ import mpmath
 import sympy as sp
 
 from origami_sym.codegen.printer import is_dyadic
-from origami_sym.kinematics.symbolic import THETA, HalfCos, HalfSin, Named, SqrtPos, _is_zero, named_value
+from origami_sym.kinematics.symbolic import (
+    THETA,
+    HalfCos,
+    HalfSin,
+    Named,
+    SqrtPos,
+    _is_zero,
+    named_value,
+)
 
 DPS = 60  # digits of every constant before it is rounded to float64
 

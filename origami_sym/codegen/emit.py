@@ -49,6 +49,7 @@ DESIGN = $design_repr
 GENERATOR_VERSION = $generator_version_repr
 SYMPY_VERSION = $sympy_version_repr
 INPUT_HASH = $input_hash_repr
+DESIGN_SIGNATURE = $signature_repr
 INTERVAL = $interval64
 INTERVAL_DIGITS = $interval_digits
 INTERVAL_EXACT = $interval_exact
@@ -159,7 +160,7 @@ def _prelude_text(cse, table, printer):
     return "\n".join(lines)
 
 
-def emit_module(*, header, slug, design, quantities, interval, lifter, cse, table, kernels, input_hash,
+def emit_module(*, header, slug, design, signature, quantities, interval, lifter, cse, table, kernels, input_hash,
                 generator_version, sympy_version) -> str:
     """The module source. ``kernels``: (per-quantity plans, the evaluate plan)."""
     per_quantity, all_plan = kernels
@@ -202,6 +203,7 @@ def emit_module(*, header, slug, design, quantities, interval, lifter, cse, tabl
         generator_version_repr=repr(generator_version),
         sympy_version_repr=repr(sympy_version),
         input_hash_repr=repr(input_hash),
+        signature_repr=repr(signature),
         interval64=f"({_float(interval.theta_minus)}, {_float(interval.theta_plus)})",
         interval_digits=f"({digits[0]!r}, {digits[1]!r})",
         interval_exact=f"({interval_exact})",

@@ -27,26 +27,28 @@ from origami_sym.codegen.constants import lift_constants
 from origami_sym.codegen.cse import common_subexpressions
 from origami_sym.codegen.emit import emit_module
 from origami_sym.codegen.files import diff, write
-from origami_sym.codegen.header import HEADER_KEYS, header_lines, read_header, spec_from_header
+from origami_sym.codegen.header import (
+    HEADER_KEYS,
+    header_lines,
+    read_header,
+    spec_from_header,
+)
 from origami_sym.codegen.plan import constant_table, plan_kernel
 from origami_sym.codegen.quantities import DEFAULT_QUANTITIES, build, catalogue
-from origami_sym.codegen.spec import (BUNDLED, GENERATOR_VERSION, GeneratedModule, ModuleSpec, bundled_specs,
-                                      input_hash)
+from origami_sym.codegen.spec import (
+    BUNDLED,
+    GENERATOR_VERSION,
+    GeneratedModule,
+    ModuleSpec,
+    bundled_specs,
+    input_hash,
+)
+from origami_sym.designs.hessian import parse_hessian
+from origami_sym.designs.signature import design_signature
 
 __all__ = ["BUNDLED", "DEFAULT_QUANTITIES", "GENERATOR_VERSION", "GeneratedModule", "HEADER_KEYS", "ModuleSpec",
            "bundled_specs", "diff", "generate", "input_hash", "parse_hessian", "read_header", "spec_from_header",
            "write"]
-
-
-def parse_hessian(text):
-    if text is None:
-        return None
-    from origami_sym.designs.parse import parse_expression
-
-    parts = [p.strip() for p in str(text).split(",")]
-    if len(parts) != 3:
-        raise ValueError(f"bending Hessian takes H11,H12,H22 (three comma-separated numbers), got {text!r}")
-    return tuple(parse_expression(p) for p in parts)
 
 
 def generate(spec: ModuleSpec, design=None) -> GeneratedModule:
@@ -76,8 +78,10 @@ def generate(spec: ModuleSpec, design=None) -> GeneratedModule:
     per_quantity = [plan_kernel(f"_k_{q.name}", [qi], qs, cse, table) for qi, q in enumerate(qs)]
     all_plan = plan_kernel("_k_all", list(range(len(qs))), qs, cse, table)
     ihash = input_hash(spec, design)
+    signature = design_signature(design)
     source = emit_module(
-        header=header_lines(spec, spec.design, ihash, sp.__version__), slug=spec.slug, design=spec.design,
+        header=header_lines(spec, spec.design, ihash, sp.__version__, signature), slug=spec.slug,
+        design=spec.design, signature=signature,
         quantities=qs, interval=mech.interval, lifter=lifter, cse=cse, table=table,
         kernels=(per_quantity, all_plan), input_hash=ihash, generator_version=GENERATOR_VERSION,
         sympy_version=sp.__version__)

@@ -11,12 +11,14 @@ import re
 
 from origami_sym.codegen.spec import BUNDLED, GENERATOR_VERSION, ModuleSpec
 
-HEADER_KEYS = ("generator-version", "sympy-version", "input-hash", "slug", "design", "quantities", "bending-hessian")
+HEADER_KEYS = ("generator-version", "sympy-version", "input-hash", "design-signature", "slug", "design", "quantities",
+               "bending-hessian")
 _LINE = re.compile(r"# ([a-z-]+): (.*)$")
 _SAFE = re.compile(r"[ -~]*")  # printable ASCII, no newline or control character
 
 
-def header_lines(spec: ModuleSpec, design_text: str, input_hash: str, sympy_version: str) -> list:
+def header_lines(spec: ModuleSpec, design_text: str, input_hash: str, sympy_version: str, signature: str) -> list:
+    """The header; ``signature`` is the design signature (:mod:`origami_sym.designs.signature`)."""
     for key, value in (("design", design_text), ("bending-hessian", spec.hessian or "default")):
         if not _SAFE.fullmatch(value) or '"""' in value or "'''" in value or "\\" in value:
             raise ValueError(f"generated header: {key} is not a safe single line of ASCII")
@@ -26,6 +28,7 @@ def header_lines(spec: ModuleSpec, design_text: str, input_hash: str, sympy_vers
         f"# generator-version: {GENERATOR_VERSION}",
         f"# sympy-version: {sympy_version}",
         f"# input-hash: sha256:{input_hash}",
+        f"# design-signature: sha256:{signature}",
         f"# slug: {spec.slug}",
         f"# design: {design_text}",
         f"# quantities: {' '.join(spec.quantities)}",
@@ -37,7 +40,7 @@ def read_header(path) -> dict:
     """The ``# key: value`` header of a generated module ({} when it has none)."""
     out = {}
     with open(path, encoding="utf-8", errors="replace") as fh:
-        for _ in range(12):
+        for _ in range(len(HEADER_KEYS) + 4):
             m = _LINE.match(fh.readline().rstrip("\n"))
             if m and m.group(1) in HEADER_KEYS:
                 out[m.group(1)] = m.group(2)

@@ -14,8 +14,6 @@ Operations: add sub mul div neg sqr sqrt sin pos (pos(x) = max(x, 0)).
 
 from __future__ import annotations
 
-import sympy as sp
-
 from origami_sym.codegen.printer import is_dyadic
 from origami_sym.kinematics.symbolic import THETA, HalfCos, HalfSin, SqrtPos
 

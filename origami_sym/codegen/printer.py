@@ -20,7 +20,6 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
 
-
 def is_dyadic(q) -> bool:
     return q.is_Rational and (q.q & (q.q - 1)) == 0 and q.q <= 2 ** 30 and abs(q.p) < 2 ** 53
 

@@ -59,13 +59,13 @@ def bundled_specs(quantities=None):
 
 
 def input_hash(spec: ModuleSpec, design) -> str:
-    """sha256 of the design (text and exact vectors), quantity list, Hessians, generator version."""
+    """sha256 of the design signature (:func:`origami_sym.designs.signature.design_signature`:
+    the parsed design, not the text it was typed as), quantity list, Hessians, generator version."""
+    from origami_sym.designs.signature import design_signature
+
     payload = {
         "generator": GENERATOR_VERSION,
-        "design": spec.design,
-        "label": design.label,
-        "t_r": design.exact_strings(),
-        "source": None if design.source is None else [[str(x) for x in t] for t in design.source],
+        "design": design_signature(design),
         "quantities": list(spec.quantities),
         "hessian": spec.hessian,
     }

@@ -88,16 +88,10 @@ def engine_fingerprint() -> str:
     return h.hexdigest()
 
 
-def _signature(design) -> str:
-    """PLACEHOLDER for ``origami_sym.designs.signature.design_signature`` (engineer "valid"):
-    a canonical serialisation of the parsed design; the lead swaps in the shared one."""
-    parts = [design.label, repr(design.exact_strings()),
-             repr(None if design.source is None else [[str(x) for x in t] for t in design.source])]
-    return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()
-
-
 def design_key(design, hessians) -> str:
-    parts = [_signature(design), repr(hessians), engine_fingerprint()]
+    from origami_sym.designs.signature import design_signature
+
+    parts = [design_signature(design), repr(hessians), engine_fingerprint()]
     return hashlib.sha256("\x1f".join(parts).encode()).hexdigest()
 
 

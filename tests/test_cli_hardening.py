@@ -320,8 +320,8 @@ def test_generate_output_dir_that_is_a_file(capsys, tmp_path):
 
 def test_generate_check_with_a_directory_named_like_a_module(capsys, tmp_path):
     (tmp_path / "x.py").mkdir()
-    code, _, err = run(capsys, "generate", "--check", "-o", str(tmp_path))
-    assert code == 2 and one_line_error(err) and "x.py" in err
+    code, out, err = run(capsys, "generate", "--check", "-o", str(tmp_path))
+    assert code == 1 and "Traceback" not in err and f"UNEXPECTED {tmp_path / 'x.py'}" in out
 
 
 def test_generate_check_accounts_for_every_file(capsys, tmp_path):
@@ -333,7 +333,7 @@ def test_generate_check_accounts_for_every_file(capsys, tmp_path):
         (tmp_path / f"{slug}.py").write_text((root / f"{slug}.py").read_text())
     (tmp_path / "edited.py").write_text("def nu(theta):\n    return 0.0\n")
     code, out, err = run(capsys, "generate", "--check", "-o", str(tmp_path))
-    assert code == 1 and "UNACCOUNTED" in out and "edited.py" in out
+    assert code == 1 and f"NO-HEADER {tmp_path / 'edited.py'}" in out
 
 
 def test_generate_check_outside_a_checkout_says_so(capsys, tmp_path):

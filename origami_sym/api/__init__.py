@@ -411,37 +411,28 @@ def write_generated(module, output_dir: str | os.PathLike | None = None) -> Path
 
 
 def check_generated(directory=None, designs: Sequence = (), quantities=None, name=None,
-                    bending_hessian=None) -> tuple[list, list]:
-    """Regenerate in memory and compare with ``directory``: ([(module, diff)], [unaccounted]).
+                    bending_hessian=None, compare_sympy_version: bool = False) -> list:
+    """Regenerate in memory and compare with ``directory``: a list of
+    :class:`origami_sym.codegen.check.CheckResult` (status ok, stale, missing, no-header or
+    unexpected, and the diff).
 
-    diff is '' when the file on disk is up to date. Without ``designs``, every module of the
-    directory whose header records a design is regenerated, plus the bundled ones; every other
-    ``.py`` file is returned as unaccounted for (an edited module with its header stripped
-    must not pass)."""
-    from origami_sym.codegen import generator
+    Without ``designs`` every entry of the directory is accounted for: each module whose header
+    records a design is regenerated from it, the bundled ones must be there, and any other file
+    (an edited module with its header stripped, a stray file) fails. The recorded SymPy version
+    is compared only with ``compare_sympy_version`` (generated code never imports SymPy)."""
+    from origami_sym.codegen.check import check_directory, check_module
+    from origami_sym.codegen.generator import generate as _generate
 
     directory = Path(directory) if directory is not None else default_generated_dir()
     if directory.exists() and not directory.is_dir():
         raise OptionError(f"--output-dir {directory}: is an existing file, not a directory")
     if designs:
-        modules = generation_plan(designs, quantities, name, bending_hessian)
-        return [(m, generator.diff(m, directory)) for m in modules], []
+        return [check_module(m, directory, compare_sympy_version)
+                for m in generation_plan(designs, quantities, name, bending_hessian)]
     if not directory.is_dir():
         raise OptionError(f"no generated/ directory to compare with at {directory}; run inside a checkout "
                           "or pass --output-dir DIR")
-    specs, unaccounted = {}, []
-    for path in sorted(directory.glob("*.py")):
-        if not path.is_file():
-            raise OptionError(f"{path} is not a regular file; a generated/ directory holds only modules")
-        header = generator.read_header(path)
-        if "design" in header and "slug" in header and "quantities" in header:
-            specs[path.stem] = generator.spec_from_header(header)
-        elif path.stem not in generator.BUNDLED:
-            unaccounted.append(path)
-    for spec in generator.bundled_specs():
-        specs.setdefault(spec.slug, spec)
-    modules = [generator.generate(specs[k]) for k in sorted(specs)]
-    return [(m, generator.diff(m, directory)) for m in modules], unaccounted
+    return check_directory(directory, _generate, compare_sympy_version)
 
 
 from origami_sym.api.modes import (  # noqa: E402  (the second half of the front door)

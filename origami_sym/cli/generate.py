@@ -33,6 +33,8 @@ def add_parser(sub):
                    help="one symmetric positive semidefinite DD Phi_bend(0) for all four panels (default: 1,0,1)")
     p.add_argument("--check", action="store_true",
                    help="regenerate in memory and compare; exit 1 with a diff when anything is stale or unaccounted for")
+    p.add_argument("--check-sympy-version", action="store_true",
+                   help="with --check: also require the SymPy version recorded in each header to be this one")
     p.add_argument("--stats", action="store_true", help="print sizes, operation counts and timings")
     add_json(p, "what was written or checked")
     p.set_defaults(run=run)
@@ -76,33 +78,38 @@ def _write(args):
     return 0
 
 
+_MESSAGES = {"no-header": "no generator header: not produced by `origami-sym generate` (or edited)",
+             "unexpected": "not a generated module: a generated/ directory holds only modules",
+             "missing": "missing"}
+
+
 def _check(args):
     from origami_sym import api
 
     directory = pathlib.Path(args.output_dir) if args.output_dir else api.default_generated_dir()
-    results, unaccounted = api.check_generated(directory, args.designs, args.quantity, args.name,
-                                               args.bending_hessian)
-    stale = 0
-    for module, diff in results:
-        path = directory / module.filename
-        if args.stats and not args.json:
-            print(_stats(module))
-        if diff:
-            stale += 1
+    results = api.check_generated(directory, args.designs, args.quantity, args.name, args.bending_hessian,
+                                  compare_sympy_version=args.check_sympy_version)
+    failed = 0
+    for r in results:
+        if args.stats and not args.json and r.module is not None:
+            print(_stats(r.module))
+        if r.ok:
             if not args.json:
-                sys.stdout.write(diff)
-                print(f"STALE {path}")
-        elif not args.json:
-            print(f"ok    {path}")
-    for path in unaccounted:
-        stale += 1
-        if not args.json:
-            print(f"UNACCOUNTED {path} (no generator header: not produced by `origami-sym generate`)")
+                print(f"ok    {r.path}")
+            continue
+        failed += 1
+        if args.json:
+            continue
+        if r.diff:
+            sys.stdout.write(r.diff)
+        if r.status == "stale":
+            print(f"STALE {r.path}")
+        else:
+            print(f"{r.status.upper()} {r.path} ({_MESSAGES[r.status]})")
     if args.json:
-        print_json({"modules": [{"module": m.spec.slug, "stale": bool(d)} for m, d in results],
-                    "unaccounted": [str(p) for p in unaccounted]})
-    if stale:
-        print(f"{stale} generated module(s) stale or unaccounted for: run `origami-sym generate` and commit the "
+        print_json({"modules": [{"path": str(r.path), "status": r.status} for r in results]})
+    if failed:
+        print(f"{failed} generated file(s) stale or unaccounted for: run `origami-sym generate` and commit the "
               "result", file=sys.stderr)
         return EXIT_FAILED
     return 0

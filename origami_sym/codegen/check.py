@@ -22,6 +22,7 @@ class CheckResult:
     path: pathlib.Path
     status: str  # "ok", "stale", "missing", "no-header", "unexpected"
     diff: str = ""
+    module: object = None  # the regenerated GeneratedModule, for the checked modules
 
     @property
     def ok(self):
@@ -52,8 +53,6 @@ def check_directory(directory, regenerate, compare_sympy_version=False) -> list:
     (injected so that this module needs no SymPy and tests can count regenerations).
     The SymPy version recorded in a header is compared only with ``compare_sympy_version``.
     """
-    from origami_sym.codegen.files import diff
-
     directory = pathlib.Path(directory)
     if not directory.is_dir():
         raise FileNotFoundError(f"no generated/ directory to compare with at {directory}")
@@ -61,8 +60,15 @@ def check_directory(directory, regenerate, compare_sympy_version=False) -> list:
     for spec in bundled_specs():
         specs.setdefault(spec.slug, spec)
     for slug in sorted(specs):
-        module = regenerate(specs[slug])
-        d = diff(module, directory, compare_sympy_version)
-        path = directory / module.filename
-        results.append(CheckResult(path, "ok" if not d else ("missing" if not path.exists() else "stale"), d))
+        results.append(check_module(regenerate(specs[slug]), directory, compare_sympy_version))
     return sorted(results, key=lambda r: r.path.name)
+
+
+def check_module(module, directory, compare_sympy_version=False) -> CheckResult:
+    """One regenerated module against its file in ``directory``."""
+    from origami_sym.codegen.files import diff
+
+    directory = pathlib.Path(directory)
+    d = diff(module, directory, compare_sympy_version)
+    path = directory / module.filename
+    return CheckResult(path, "ok" if not d else ("missing" if not path.exists() else "stale"), d, module)

@@ -3,7 +3,8 @@
 A module with a generator header is regenerated from its header and compared byte for byte;
 a ``.py`` file without a header (a generated module whose header was stripped, or a foreign
 file) and any other entry fail the check, so an edited module cannot pass by hiding its
-header. The bundled modules must be present. ``__pycache__`` is the interpreter's, not ours.
+header. The bundled modules must be present. ``__pycache__`` (the interpreter's) and the
+directory's ``README.md`` are the only other entries allowed.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 from origami_sym.codegen.header import read_header, spec_from_header
 from origami_sym.codegen.spec import bundled_specs
 
-IGNORED = ("__pycache__",)
+IGNORED = ("__pycache__", "README.md")  # the interpreter's cache; the directory's own documentation
 
 
 @dataclass(frozen=True)

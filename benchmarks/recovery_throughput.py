@@ -1,6 +1,6 @@
 """Throughput of the recovery-sequence pipeline (build + bar-and-hinge energies) against vertex count.
 
-For the Miura bend mode, ``recover(mode, 2**-k)`` (origami_sym.barhinge.recovery) is timed for
+For the Miura bend mode, ``recover(mode, 2**-k)`` (origami_sym.recovery.sequence) is timed for
 k = --min-level .. --max-level, each level in a fresh subprocess so that its peak memory
 (VmHWM of /proc/self/status: the peak resident set) is its own. Reported per level: wall
 time, the system CPU time within it (page faults: first-touching fresh memory), vertices per
@@ -90,7 +90,7 @@ class _StageClock:
 
 def _instrument(clock):
     """Wrap what recover calls; returns a function undoing it."""
-    from origami_sym.barhinge import recovery
+    from origami_sym.recovery import sequence as recovery
     from origami_sym.barhinge.pattern import Pattern
     from origami_sym.surface.fields1d import LineFields
 
@@ -128,7 +128,7 @@ def _best_of(fn, n=3):
 
 def worker(level, ansatz):
     """One level in this process; prints one JSON line."""
-    from origami_sym.barhinge import recovery
+    from origami_sym.recovery import sequence as recovery
     from origami_sym.designs import miura
     from origami_sym.surface.output import compute_mode
 

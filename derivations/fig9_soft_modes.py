@@ -177,7 +177,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 INLINE = "inline" in matplotlib.get_backend()
 
 from origami_sym.designs import eggbox, miura, vectors  # noqa: E402
-from origami_sym.surface.output import compute_mode, plot_mode, run_checks, save_figure  # noqa: E402
+from origami_sym.surface.output import compute_mode, run_checks  # noqa: E402
+from origami_sym.surface.plotting import modes_figure, save_figure  # noqa: E402
 
 R = sp.Rational
 GENERIC = vectors([1, R(-1, 2), 0], [R(1, 3), 1, R(1, 2)], [-1, R(-1, 2), 0], [0, -1, R(1, 2)])
@@ -188,17 +189,15 @@ titles = {"bend": "pure bend", "mixed": "bend + twist", "twist": "pure twist"}
 results = {}
 for name, design, stem in (("Fig. 9", None, "fig9_soft_modes"), ("generic", GENERIC, "generic_soft_modes")):
     designs = [("Miura", miura()), ("Eggbox", eggbox())] if design is None else [("generic", design)]
-    fig = plt.figure(figsize=(13, 4.3 * len(designs)))
-    k = 0
+    panels = []
     for label, d in designs:
         for kind in ("bend", "mixed", "twist"):
-            k += 1
             mode = compute_mode(d, kind, n=(N, N))
             ch = run_checks(mode)
             results[(label, kind)] = ch
             assert ch["all_passed"], (label, kind, [x for x, v in ch["verdict"].items() if not v["pass"]])
-            ax = fig.add_subplot(len(designs), 3, k, projection="3d")
-            plot_mode(mode, ax, title=f"{label}: {titles[kind]}  (E = {ch['energy']['E']:.4g})", fig=fig)
+            panels.append((mode, f"{label}: {titles[kind]} ($E$ = {ch['energy']['E']:.4g})"))
+    fig = modes_figure(panels)  # one colour scale shared by all panels of the figure
     paths = save_figure(fig, os.path.join(OUT, stem))
     plt.show() if INLINE else plt.close(fig)  # inline: show (then closed by the backend)
     print("wrote", paths)

@@ -18,7 +18,7 @@
 # Companion to Sec. 4.2 (eq:cellwise1-3, eq:theGapsDef, Lemmas LemmaCell1-LemmaCell3,
 # eq:gGapsIdent, eq:dSolve, eq:theAuxPDE0, eq:TheOriConstruct). The cell-wise ansatz needs
 # fields omega(x), xi(x), d(x) such that the intercell gaps vanish at O(l^2). Here we derive
-# the reduction that `origami_sym/barhinge/auxiliary.py` solves - a linear ODE along s for
+# the reduction that `origami_sym/recovery/auxiliary.py` solves - a linear ODE along s for
 # delta = R_eff^T d plus a 3 x 4 algebraic system for (omega, xi) with a one-dimensional
 # kernel (the free gauge) - prove each algebraic step exactly with SymPy, and then check
 # numerically that the construction built from it has gaps O(l^3) and strains O(l^2), and
@@ -132,8 +132,8 @@ print("w.w' = b^2 p + a^2 q - ab (u.v)' = -A c(theta) when (u.v)' = 0")
 # (omega = xi = d = 0).
 
 # %%
-from origami_sym.barhinge.auxiliary import Auxiliary1D  # noqa: E402
-from origami_sym.barhinge.recovery import fitted_order, recover  # noqa: E402
+from origami_sym.recovery.auxiliary import Auxiliary1D  # noqa: E402
+from origami_sym.recovery.sequence import fitted_order, recover  # noqa: E402
 from origami_sym.designs import eggbox, miura  # noqa: E402
 from origami_sym.kinematics.numeric import NumericMechanism  # noqa: E402
 from origami_sym.surface.fields1d import LineFields  # noqa: E402

@@ -1,4 +1,4 @@
-"""The auxiliary fields of Sec. 4.2 for 1D soft modes (origami_sym.barhinge.auxiliary):
+"""The auxiliary fields of Sec. 4.2 for 1D soft modes (origami_sym.recovery.auxiliary):
 the local-frame ODE reduction of eq:dSolve / eq:theAuxPDE0, checked against the global-frame
 equations by finite differences, the free gauge, the singular case, and the gap expansions
 of Lemmas LemmaCell1 and LemmaCell2 (eq:gGapsIdent) on the naive ansatz."""
@@ -6,9 +6,9 @@ of Lemmas LemmaCell1 and LemmaCell2 (eq:gGapsIdent) on the naive ansatz."""
 import numpy as np
 import pytest
 
-from origami_sym.barhinge.auxiliary import Auxiliary1D, AuxiliarySolveError, algebraic
-from origami_sym.barhinge.construct import cellwise_points, gaps
-from origami_sym.barhinge.recovery import cell_fields, fitted_order, pattern_in_domain, recover
+from origami_sym.recovery.auxiliary import Auxiliary1D, AuxiliarySolveError, algebraic
+from origami_sym.recovery.construct import cellwise_points, gaps
+from origami_sym.recovery.sequence import cell_fields, fitted_order, pattern_in_domain, recover
 from origami_sym.kinematics.numeric import NumericMechanism
 from origami_sym.surface.fields1d import LineFields
 from origami_sym.surface.output import compute_mode

@@ -1,4 +1,4 @@
-"""The 2D auxiliary-field solver (origami_sym.barhinge.auxiliary_grid) for eq:dSolve in the
+"""The 2D auxiliary-field solver (origami_sym.recovery.auxiliary_grid) for eq:dSolve in the
 local frame d = R_eff delta (Lemma LemmaCell3, eq:gGapsIdent, Appendix B sec:ExistencePDE).
 
 Tolerances. The solution is a polynomial of degree (n1 - 1, n2 - 1); the discrete equations hold
@@ -16,7 +16,7 @@ tails on the box fall ~30x per 4 points (1e-3 at n = 9, 1e-6 at n = 17), and so 
 import numpy as np
 import pytest
 
-from origami_sym.barhinge.auxiliary_grid import (AuxiliaryGrid, AuxiliarySolveError, coefficients_from_local,
+from origami_sym.recovery.auxiliary_grid import (AuxiliaryGrid, AuxiliarySolveError, coefficients_from_local,
                                                  mode_box, mode_local_fields, solve)
 from origami_sym.errors import OrigamiSymError
 
@@ -176,7 +176,7 @@ def test_decay_alpha_reads_the_chebyshev_rate():
     """Data with Chebyshev coefficients rho1^-k1 rho2^-k2 have rates log(rho_i); alpha = half of it."""
     from numpy.polynomial import chebyshev as C
 
-    from origami_sym.barhinge.auxiliary_grid import chebyshev_points, decay_alpha
+    from origami_sym.recovery.auxiliary_grid import chebyshev_points, decay_alpha
 
     n = 17
     k = np.arange(n)  # degree < n: no aliasing, the nodal data determine exactly these coefficients
@@ -341,9 +341,9 @@ def test_mode_box_parallelogram(bend_mode):
 @pytest.mark.parametrize("name", ["miura", "eggbox"])
 def test_grid_auxiliary_fields_give_the_corrected_orders(name, paper_miura, paper_eggbox):
     """The construction of Sec. 4.2 with omega, xi, d = R_eff delta from the 2D grid solver (a
-    different gauge than the 1D ODE of barhinge.auxiliary): gaps O(l^3) before averaging and
+    different gauge than the 1D ODE of recovery.auxiliary): gaps O(l^3) before averaging and
     strains O(l^2), as with the 1D solution."""
-    from origami_sym.barhinge.recovery import fitted_order, recover
+    from origami_sym.recovery.sequence import fitted_order, recover
     from origami_sym.surface.output import compute_mode
 
     mode = compute_mode({"miura": paper_miura, "eggbox": paper_eggbox}[name], "bend", n=(21, 21))

@@ -107,7 +107,7 @@ def test_fold_export_structure(tmp_path, paper_miura):
 def test_uniform_fields_reproduce_the_mechanism(paper_eggbox):
     """Constant theta, R = I, kappa = 0, y_eff = A_eff x: the construction is exactly the rigid
     mechanism deformation (all gaps vanish, eq:theGapsDef)."""
-    from origami_sym.barhinge.construct import CellFields, assemble, cell_centres, cellwise_points, gaps
+    from origami_sym.recovery.construct import CellFields, assemble, cell_centres, cellwise_points, gaps
 
     pattern = pattern_for(paper_eggbox, ell=0.2, M=3, N=4)
     mech = NumericMechanism(paper_eggbox)
@@ -125,7 +125,7 @@ def test_uniform_fields_reproduce_the_mechanism(paper_eggbox):
 
 
 def test_fields_outside_interval_rejected(paper_miura):
-    from origami_sym.barhinge.construct import CellFields
+    from origami_sym.recovery.construct import CellFields
 
     f = CellFields(theta=np.array([[0.1, 3.0]]), R=np.zeros((1, 2, 3, 3)), y=np.zeros((1, 2, 3)),
                    kappa=np.zeros((1, 2, 4)))

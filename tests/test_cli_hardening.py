@@ -237,7 +237,7 @@ def test_recovery_bad_options_are_refused_up_front(capsys, argv, words):
 def test_memory_estimate_uses_the_real_vertex_count():
     """The estimate counts the vertices pattern_in_domain builds (independently: a real level)."""
     from origami_sym.api.modes import BASE_BYTES, BYTES_PER_VERTEX
-    from origami_sym.barhinge.recovery import pattern_in_domain
+    from origami_sym.recovery.sequence import pattern_in_domain
 
     mode = api.soft_mode(api.eggbox(), "bend", n=(21, 21))
     for k in (2, 3, 6, 9):
@@ -260,7 +260,7 @@ def test_recovery_refuses_levels_beyond_a_memory_limit_and_names_the_largest_tha
 def test_killed_recovery_keeps_the_completed_levels(capsys, tmp_path, monkeypatch):
     """table.md/table.json are written after each level (issue 15); an interrupted run keeps them
     in the staging directory, names it, and leaves --out itself untouched."""
-    import origami_sym.barhinge.study as study
+    import origami_sym.recovery.study as study
 
     real = study.recover
     calls = []

@@ -12,7 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from origami_sym.recovery.plots import PANELS, _predicted, plot_orders  # noqa: E402
+from origami_sym.recovery.plots import PANELS, _predicted  # noqa: E402
+from origami_sym.recovery.study import write_plot  # noqa: E402
 from origami_sym.surface.plotting import colour_scale, save_figure  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -54,12 +55,8 @@ def test_predicted_orders_are_read_from_numbers_and_bounds():
 def test_orders_figure_has_one_panel_per_kind_with_every_table_quantity(tmp_path):
     result = json.loads((ROOT / "docs/recovery/miura_bend/table.json").read_text())
 
-    def series(res, ansatz):
-        first = res["ansatzes"][0]
-        return [r if ansatz == first else {**r[ansatz], "ell": r["ell"]} for r in res["levels"]]
-
-    path = plot_orders(result, tmp_path / "orders.png", series)
-    assert pathlib.Path(path).stat().st_size > 10_000
+    write_plot(tmp_path, result)
+    assert (tmp_path / "orders.png").stat().st_size > 10_000
     plotted = {key for _, _, keys in PANELS for key, _ in keys}
     table_keys = {k for k in result["orders"] if k not in result["ansatzes"] and k != "E_bend"}
     assert table_keys <= plotted  # E_bend itself is shown through |E_bend - E_eff|

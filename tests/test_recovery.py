@@ -13,7 +13,7 @@ strain order, and the last-pair slope is checked separately."""
 import numpy as np
 import pytest
 
-from origami_sym.barhinge.recovery import fitted_order, recover
+from origami_sym.recovery.sequence import fitted_order, recover
 from origami_sym.surface.fields1d import LineFields
 from origami_sym.surface.output import compute_mode
 
@@ -110,7 +110,7 @@ def test_energy_scaling_for_a_second_alpha(paper_eggbox):
     the corrected ansatz (O(l^2) strains on O(l^2) panels) and l^(2 + alpha_s) = l^-0.5 for the
     naive one; E_fold <= C l^alpha_f (fold-angle changes are O(1))."""
     from origami_sym.barhinge.energy import BarHingeModel
-    from origami_sym.barhinge.study import convergence_study
+    from origami_sym.recovery.study import convergence_study
 
     mode = compute_mode(paper_eggbox, "bend", n=(21, 21))
     res = convergence_study(mode, [3, 4, 5, 6], BarHingeModel(alpha_s=-2.5, alpha_f=0.5))
@@ -127,7 +127,7 @@ def test_bending_energy_on_the_covered_cells(study, generic):
     (recovery.covered_domain): the remaining difference is the interior O(l) error, regular in
     l (last-pair slope near 1) and far below the margin-dominated |E_bend - E_eff|; also for
     the generic design, whose domain is not a whole number of cells at any l."""
-    from origami_sym.barhinge.recovery import covered_domain, pattern_in_domain
+    from origami_sym.recovery.sequence import covered_domain, pattern_in_domain
 
     mode, rows = study
     rows = rows["corrected"]

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from origami_sym.barhinge import construct, energy
-from origami_sym.barhinge.construct import CellFields, assemble, build, cellwise_points, gaps, max_abs_gap
+from origami_sym.barhinge import energy
+from origami_sym.recovery import construct
+from origami_sym.recovery.construct import CellFields, assemble, build, cellwise_points, gaps, max_abs_gap
 from origami_sym.barhinge.energy import BarHingeModel, energies, quadratic
 from origami_sym.barhinge.pattern import VARIANT, mechanism_deformation, pattern_for
 from origami_sym.kinematics.numeric import NumericMechanism
@@ -77,7 +78,7 @@ def _reference_at(lf, x):
 
 def test_line_fields_on_the_pattern_grid(mode, lines):
     """Pattern vertices: s repeats along the grid (period 2), the per-line path is taken."""
-    from origami_sym.barhinge.recovery import pattern_in_domain
+    from origami_sym.recovery.sequence import pattern_in_domain
 
     pattern, origin = pattern_in_domain(mode, 2.0**-4)
     x = origin + pattern.reference()[..., :2]

@@ -199,7 +199,7 @@ def _vertices(extent, level):
 
 def estimate_recovery_memory(mode: SoftMode, level: int, fold: bool = False) -> int:
     """Estimated peak bytes of one recovery level l = 2^-level (from the vertex count)."""
-    from origami_sym.barhinge.recovery import lattice_extent
+    from origami_sym.recovery.sequence import lattice_extent
 
     per = BYTES_PER_VERTEX + (FOLD_BYTES_PER_VERTEX if fold else 0)
     return BASE_BYTES + per * _vertices(lattice_extent(mode), level)
@@ -293,14 +293,14 @@ def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *,
     ansatzes = ("corrected", "naive") if ansatz == "both" else (ansatz,)
     solver = None
     if auxiliary == "grid" and "corrected" in ansatzes:
-        from origami_sym.barhinge.auxiliary_grid import AuxiliaryGrid
+        from origami_sym.recovery.auxiliary_grid import AuxiliaryGrid
 
         solver = AuxiliaryGrid.from_mode(mode, n=(grid_n, grid_n))
     return _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progress)
 
 
 def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progress):
-    from origami_sym.barhinge.study import convergence_study, write_plot, write_tables
+    from origami_sym.recovery.study import convergence_study, write_plot, write_tables
     from origami_sym.outputs import StagedDirectory
 
     def on_level(partial):

@@ -53,7 +53,7 @@ def _progress(args):
 
 def run(args) -> int:
     from origami_sym import api
-    from origami_sym.barhinge.study import markdown_table
+    from origami_sym.recovery.study import markdown_table
 
     options = dict(ansatz=args.ansatz, auxiliary=args.auxiliary, grid_n=args.grid_n, alpha_s=args.alpha_s,
                    alpha_f=args.alpha_f, bending_hessian=args.bending_hessian, out=args.out, fold_dir=args.fold_dir)

@@ -46,14 +46,11 @@ def _guide(ax, ells, finest, order, bound):
                 textcoords="offset points", xytext=(3, 0), fontsize=7, color="0.35", va="center")
 
 
-def plot_orders(result, path, series):
-    """Write the study figure to ``path`` (PNG; an ``.svg`` path gives SVG).
+def orders_figure(result, series):
+    """The study figure (a matplotlib Figure; the caller saves and closes it).
 
     ``series(result, ansatz)``: the per-level dictionaries of one ansatz.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     m = result["model"]
@@ -80,6 +77,4 @@ def plot_orders(result, path, series):
                  rf"$\alpha_b$ = {m['alpha_b']:g}, $\alpha_f$ = {m['alpha_f']:g}; "
                  "dotted: predicted orders)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
-    fig.savefig(path, dpi=130, metadata={"Date": None} if str(path).endswith(".svg") else None)
-    plt.close(fig)
-    return str(path)
+    return fig

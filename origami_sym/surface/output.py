@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from origami_sym.surface.modes import SoftModeError
+from origami_sym.surface.plotting import gauss_curvature_grid
 from origami_sym.surface.reconstruct import Domain
 from origami_sym.surface.soft_mode import SoftMode
 
@@ -120,53 +121,6 @@ def run_checks(mode, energy_n=24):
     return ch
 
 
-def gauss_curvature_grid(mode):
-    f = mode.fields
-    c = mode.coeffs.evaluate(f["theta"])
-    return -(c.p * c.q * f["kappa"] ** 2 + f["tau"] ** 2)
-
-
-def plot_mode(mode, ax, title=None, fig=None, colorbar=True, vlim=None):
-    import matplotlib.pyplot as plt
-    from matplotlib import cm, colors
-
-    y = mode.y_eff
-    K = gauss_curvature_grid(mode)
-    vmax = vlim or max(float(np.max(np.abs(K))), 1e-12)
-    norm = colors.Normalize(-vmax, vmax)
-    cmap = plt.get_cmap("coolwarm")
-    Kf = 0.25 * (K[:-1, :-1] + K[1:, :-1] + K[:-1, 1:] + K[1:, 1:])
-    ax.plot_surface(y[..., 0], y[..., 1], y[..., 2], facecolors=cmap(norm(Kf)), rstride=1, cstride=1,
-                    linewidth=0.1, edgecolor=(0, 0, 0, 0.25), antialiased=True, shade=False, rasterized=True)
-    ext = np.ptp(y.reshape(-1, 3), axis=0)
-    ax.set_box_aspect(np.maximum(ext, 0.15 * ext.max()))
-    ax.set_xlabel("$y_1$")
-    ax.set_ylabel("$y_2$")
-    ax.set_zlabel("$y_3$")
-    ax.zaxis.set_major_locator(__import__("matplotlib.ticker", fromlist=["MaxNLocator"]).MaxNLocator(3))
-    if title:
-        ax.set_title(title, fontsize=9)
-    if colorbar and fig is not None:
-        sm = cm.ScalarMappable(norm=norm, cmap=cmap)
-        fig.colorbar(sm, ax=ax, shrink=0.55, pad=0.22, label="Gauss curvature $K$")
-    return K
-
-
-def save_figure(fig, stem):
-    """``stem``.png (150 dpi) and ``stem``.svg, each written atomically; returns both paths."""
-    import io
-
-    from origami_sym.outputs import atomic_write_bytes
-
-    stem = Path(stem)
-    paths = []
-    for suffix, options in ((".png", {"dpi": 150}), (".svg", {})):
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=suffix[1:], bbox_inches="tight", **options)
-        paths.append(str(atomic_write_bytes(stem.with_suffix(suffix), buffer.getvalue())))
-    return paths
-
-
 def write_npz(mode, path):
     """The mode's arrays (keys in the module docstring) as a compressed .npz, atomically."""
     import io
@@ -198,9 +152,9 @@ def write_mode_files(mode, checks, directory, figure=True):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig = plt.figure(figsize=(6, 5))
-        ax = fig.add_subplot(111, projection="3d")
-        plot_mode(mode, ax, title=f"{checks['design']['label']}: {mode.params.get('kind')}", fig=fig)
+        from origami_sym.surface.plotting import mode_figure, save_figure
+
+        fig = mode_figure(mode, mode.params.get("kind"), checks.get("energy", {}).get("E", float("nan")))
         save_figure(fig, out / "mode")
         plt.close(fig)
         checks["figures"] = ["mode.png", "mode.svg"]  # beside checks.json (the directory is staged)
@@ -208,5 +162,4 @@ def write_mode_files(mode, checks, directory, figure=True):
     return checks
 
 
-__all__ = ["KINDS", "TOLERANCES", "compute_mode", "plot_mode", "run_checks", "save_figure", "write_mode_files",
-           "write_npz"]
+__all__ = ["KINDS", "TOLERANCES", "compute_mode", "run_checks", "write_mode_files", "write_npz"]

@@ -138,12 +138,20 @@ def mode_figure(mode, kind, energy, colouring="gauss"):
 
 
 def save_figure(fig, stem):
-    """``stem``.png and ``stem``.svg; the SVG is byte-reproducible."""
+    """``stem``.png (150 dpi) and ``stem``.svg, each written atomically; the SVG is
+    byte-reproducible (no date, fixed hash salt). Returns both paths."""
+    import io
+
     import matplotlib
 
+    from origami_sym.outputs import atomic_write_bytes
+
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
+    paths = []
     with matplotlib.rc_context({"svg.hashsalt": "origami-sym"}):
-        fig.savefig(stem.with_suffix(".png"), dpi=150, bbox_inches="tight", metadata={"Software": None})
-        fig.savefig(stem.with_suffix(".svg"), bbox_inches="tight", metadata={"Date": None, "Creator": None})
-    return [str(stem.with_suffix(".png")), str(stem.with_suffix(".svg"))]
+        for suffix, options in ((".png", {"dpi": 150, "metadata": {"Software": None}}),
+                                (".svg", {"metadata": {"Date": None, "Creator": None}})):
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=suffix[1:], bbox_inches="tight", **options)
+            paths.append(str(atomic_write_bytes(stem.with_suffix(suffix), buffer.getvalue())))
+    return paths

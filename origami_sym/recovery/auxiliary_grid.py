@@ -117,7 +117,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.polynomial import chebyshev as npcheb
 
-from origami_sym.barhinge.auxiliary import AuxiliarySolveError
+from origami_sym.recovery.auxiliary import AuxiliarySolveError
 
 FIELDS = ("delta", "omega", "xi")
 _LOCAL_KEYS = {"theta_u": (), "theta_v": (), "omega_u0": (3,), "omega_v0": (3,), "t": (4, 3), "dt": (4, 3)}
@@ -367,7 +367,7 @@ def mode_local_fields(mode):
 
 def mode_box(mode):
     """(U0, center, half_extent) of the lattice-coordinate box around the mode's domain, with the
-    extents of :func:`origami_sym.barhinge.recovery.pattern_in_domain` (for a parallelogram domain
+    extents of :func:`origami_sym.recovery.sequence.pattern_in_domain` (for a parallelogram domain
     in lattice coordinates the box is the domain)."""
     dom = mode.domain
     U0 = np.asarray(mode.coeffs.U0, dtype=float)

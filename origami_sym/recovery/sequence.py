@@ -5,7 +5,7 @@ centres of a pattern of cell size l, builds the cell-based construction of Sec. 
 and evaluates the bar-and-hinge energy, for two ansatzes:
 
 * ``"corrected"``: the construction of the paper, with the auxiliary fields omega, xi,
-  d = R_eff delta solving eq:theAuxPDE0 / eq:dSolve (:mod:`origami_sym.barhinge.auxiliary`);
+  d = R_eff delta solving eq:theAuxPDE0 / eq:dSolve (:mod:`origami_sym.recovery.auxiliary`);
   the gaps of eq:theGapsDef are O(l^3) and the panel strains O(l^2);
 * ``"naive"``: omega = xi = d = 0, for comparison (gaps O(l^2), strains O(l)).
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from origami_sym.barhinge.construct import CellFields, build
+from origami_sym.recovery.construct import CellFields, build
 from origami_sym.barhinge.energy import BarHingeModel, energies
 from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import BarHingeError
@@ -82,7 +82,7 @@ def cell_fields(mode, pattern, origin, ansatz="corrected", auxiliary=None):
 
 
 def _auxiliary(mode):
-    from origami_sym.barhinge.auxiliary import Auxiliary1D
+    from origami_sym.recovery.auxiliary import Auxiliary1D
 
     cached = mode.__dict__.get("_auxiliary")
     if cached is None:

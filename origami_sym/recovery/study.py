@@ -3,7 +3,7 @@ both ansatzes, fitted orders, and the Markdown table / JSON / log-log plot / FOL
 
 E_eff is the integral of eq:Weff over the mode's domain (the limit of eq:MainLim);
 ``E_eff_covered`` integrates it over the parallelogram the cells actually tile at that l
-(:func:`~origami_sym.barhinge.recovery.covered_domain`), which removes the O(l) boundary
+(:func:`~origami_sym.recovery.sequence.covered_domain`), which removes the O(l) boundary
 margin - irregular in l because the cell count is floor(L / l) - from the comparison.
 
 Result layout (also the ``--json`` output of ``origami-sym recovery``): ``levels`` is a list
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import pathlib
 
-from origami_sym.barhinge.recovery import fitted_order, recover
+from origami_sym.recovery.sequence import fitted_order, recover
 
 KEYS = ("max_strain", "max_psi", "max_dist", "max_gap", "E_str", "E_bend", "E_fold")
 #: what Theorem 2.1 (and Lemmas 4.2-4.4 for the gaps) predicts, as functions of the model
@@ -142,7 +142,7 @@ def write_tables(out, result):
 
 
 def write_plot(out, result):
-    """orders.png (log-log, one panel per ansatz) into directory ``out``, atomically."""
+    """orders.png (:func:`origami_sym.recovery.plots.orders_figure`) into directory ``out``, atomically."""
     import io
 
     import matplotlib
@@ -151,22 +151,10 @@ def write_plot(out, result):
     import matplotlib.pyplot as plt
 
     from origami_sym.outputs import atomic_write_bytes
+    from origami_sym.recovery.plots import orders_figure
 
-    fig, axes = plt.subplots(1, len(result["ansatzes"]), figsize=(5.5 * len(result["ansatzes"]), 4.5),
-                             sharey=True, squeeze=False)
-    for ax, ansatz in zip(axes[0], result["ansatzes"]):
-        rows = _series(result, ansatz)
-        ells = [r["ell"] for r in rows]
-        for key in ("max_strain", "max_psi", "max_dist", "max_gap", "abs_E_bend_minus_E_eff",
-                    "abs_E_bend_minus_E_eff_covered"):
-            ax.loglog(ells, [r[key] for r in rows], "o-", label=key)
-        ax.set_xlabel("cell size l")
-        ax.set_title(f"{result['design']} {result['mode']}: {ansatz} ansatz")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-    axes[0][0].set_ylabel("value")
-    fig.tight_layout()
+    fig = orders_figure(result, _series)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120)
+    fig.savefig(buffer, format="png", dpi=130)
     plt.close(fig)
     atomic_write_bytes(pathlib.Path(out) / "orders.png", buffer.getvalue())

@@ -41,7 +41,8 @@ class Progress:
             self._bar.set_postfix_str(str(what)[:40], refresh=False)
             self._bar.update(1)
         else:
-            print(f"{self.description}: {self.done}/{self.total} {what}", file=self.stream, flush=True)
+            count = f"{self.done}/{self.total}" if self.total else f"{self.done}"
+            print(f"{self.description}: {count} {what}", file=self.stream, flush=True)
 
     def close(self):
         if self._bar is not None:

@@ -24,7 +24,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 from origami_sym.errors import OptionError, ParseError
 
@@ -300,20 +300,22 @@ class VerifyReport:
 
 
 def verify(d: Design, tier: str = "exact", printed: bool = False, bending_hessian: Any = None,
-           cache: bool = True) -> VerifyReport:
+           cache: bool = True, progress: Callable | None = None) -> VerifyReport:
     """Prove the paper's identities for ``d`` (tier ``exact``: canonical forms in a quadratic tower,
     no floating point; ``sampled``: 60-digit samples; ``all``). ``printed=True`` also evaluates
     the paper's printed forms of the errata (docs/paper-errata.md; expected false). ``cache``:
     read and write exact-tier verdicts and derived nodes in the data-only on-disk cache
     (``$ORIGAMI_SYM_CACHE``, default ``~/.cache/origami-sym``; :mod:`origami_sym.tensors.cache`).
-    A design outside the exact tier gets "n/a" exact rows with the reason."""
+    A design outside the exact tier gets "n/a" exact rows with the reason. ``progress(result)``
+    is called as each identity's result is ready."""
     from origami_sym.identities import verify as _verify
 
     if tier not in ("exact", "sampled", "all"):
         raise OptionError(f"tier must be exact, sampled or all, got {tier!r}")
     hessian = _hessian(bending_hessian)
-    results = _verify(d, tier=tier, hessians=hessian, cache=cache)
-    extra = _verify(d, tier=tier, hessians=hessian, use_printed=True, cache=cache) if printed else []
+    results = _verify(d, tier=tier, hessians=hessian, cache=cache, on_result=progress)
+    extra = _verify(d, tier=tier, hessians=hessian, use_printed=True, cache=cache,
+                    on_result=progress) if printed else []
     return VerifyReport(d, results, extra)
 
 
@@ -352,8 +354,10 @@ def default_generated_dir() -> Path:
     return repo if (repo.parent / "pyproject.toml").is_file() else Path.cwd() / "generated"
 
 
-def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessian=None) -> list:
-    """Generated modules (in memory) for DESIGN texts, bundled names or Design objects."""
+def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessian=None,
+                    progress: Callable | None = None) -> list:
+    """Generated modules (in memory) for DESIGN texts, bundled names or Design objects;
+    ``progress(module)`` is called as each one is generated."""
     from origami_sym.codegen.generator import BUNDLED, ModuleSpec, generate as _generate, input_hash
     from origami_sym.codegen.quantities import DEFAULT_QUANTITIES
 
@@ -370,6 +374,8 @@ def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessi
     for item in designs or list(BUNDLED):
         if isinstance(item, str) and item in BUNDLED:
             out.append(_generate(ModuleSpec(name or item, BUNDLED[item][0], quantities, bending_hessian)))
+            if progress is not None:
+                progress(out[-1])
             continue
         d = design(item) if isinstance(item, str) else item
         text = _canonical_text(item, d)
@@ -378,6 +384,8 @@ def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessi
             probe = ModuleSpec("probe", text, quantities, bending_hessian)
             slug = f"{d.label}_{input_hash(probe, d)[:10]}"
         out.append(_generate(ModuleSpec(slug, text, quantities, bending_hessian), d))
+        if progress is not None:
+            progress(out[-1])
     return out
 
 
@@ -411,7 +419,8 @@ def write_generated(module, output_dir: str | os.PathLike | None = None) -> Path
 
 
 def check_generated(directory=None, designs: Sequence = (), quantities=None, name=None,
-                    bending_hessian=None, compare_sympy_version: bool = False) -> list:
+                    bending_hessian=None, compare_sympy_version: bool = False,
+                    progress: Callable | None = None) -> list:
     """Regenerate in memory and compare with ``directory``: a list of
     :class:`origami_sym.codegen.check.CheckResult` (status ok, stale, missing, no-header or
     unexpected, and the diff).
@@ -428,11 +437,17 @@ def check_generated(directory=None, designs: Sequence = (), quantities=None, nam
         raise OptionError(f"--output-dir {directory}: is an existing file, not a directory")
     if designs:
         return [check_module(m, directory, compare_sympy_version)
-                for m in generation_plan(designs, quantities, name, bending_hessian)]
+                for m in generation_plan(designs, quantities, name, bending_hessian, progress)]
     if not directory.is_dir():
         raise OptionError(f"no generated/ directory to compare with at {directory}; run inside a checkout "
                           "or pass --output-dir DIR")
-    return check_directory(directory, _generate, compare_sympy_version)
+    def regenerate(spec):
+        module = _generate(spec)
+        if progress is not None:
+            progress(module)
+        return module
+
+    return check_directory(directory, regenerate, compare_sympy_version)
 
 
 from origami_sym.api.modes import (  # noqa: E402  (the second half of the front door)

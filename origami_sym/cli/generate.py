@@ -63,7 +63,11 @@ def _write(args):
 
     directory = api.check_output_dir(args.output_dir if args.output_dir else api.default_generated_dir(),
                                      "--output-dir")
-    modules = api.generation_plan(args.designs, args.quantity, args.name, args.bending_hessian)
+    from origami_sym.progress import Progress
+
+    with Progress(len(args.designs) or 3, "generate", quiet=args.json) as bar:
+        modules = api.generation_plan(args.designs, args.quantity, args.name, args.bending_hessian,
+                                      progress=lambda m: bar.step(m.spec.slug))
     report = []
     for module in modules:
         if args.stats and not args.json:
@@ -87,8 +91,12 @@ def _check(args):
     from origami_sym import api
 
     directory = pathlib.Path(args.output_dir) if args.output_dir else api.default_generated_dir()
-    results = api.check_generated(directory, args.designs, args.quantity, args.name, args.bending_hessian,
-                                  compare_sympy_version=args.check_sympy_version)
+    from origami_sym.progress import Progress
+
+    with Progress(None, "generate --check", quiet=args.json) as bar:
+        results = api.check_generated(directory, args.designs, args.quantity, args.name, args.bending_hessian,
+                                      compare_sympy_version=args.check_sympy_version,
+                                      progress=lambda m: bar.step(m.spec.slug))
     failed = 0
     for r in results:
         if args.stats and not args.json and r.module is not None:

@@ -23,9 +23,14 @@ def add_parser(sub):
 def run(args) -> int:
     from origami_sym import api
 
+    from origami_sym.identities.runner import selected
+    from origami_sym.progress import Progress
+
     d = api.design(args.design)
-    report = api.verify(d, tier=args.tier, printed=args.printed, bending_hessian=args.bending_hessian,
-                        cache=not args.no_cache)
+    total = len(selected(None)) * (2 if args.tier == "all" else 1)
+    with Progress(total, "verify", quiet=args.json) as bar:
+        report = api.verify(d, tier=args.tier, printed=args.printed, bending_hessian=args.bending_hessian,
+                            cache=not args.no_cache, progress=lambda r: bar.step(r.key))
     if args.json:
         print_json(report.as_dict())
         return 0 if report.passed else EXIT_FAILED

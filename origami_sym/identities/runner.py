@@ -75,14 +75,16 @@ def _scale(x, factor):
     return x * factor + (factor - 1) * (x.tower.one() if x.is_zero() else x.tower.zero())
 
 
-def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False, cache=False):
+def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False, cache=False,
+           on_result=None):
     """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all.
 
     Designs without an exact tier (float or non-constructible entries, see
     :func:`origami_sym.kinematics.tiers.exact_tier_unavailable_reason`) get "n/a" exact results
     with the reason and a sampled tier on their exact rational stand-in
     (:func:`~origami_sym.kinematics.tiers.rationalized`). ``cache=True`` reads and writes exact-tier
-    verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`)."""
+    verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`).
+    ``on_result(result)`` is called as each result is ready (progress reports)."""
     from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
     from origami_sym.tensors import DerivationGraph
 
@@ -109,14 +111,16 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         store = verdicts[ident.kind] if ident.kind in verdicts else None
         for t in tiers:
             if t == "exact" and no_exact and ident.kind == "design":
-                results.append(_not_applicable(ident, f"n/a: {no_exact}; the sampled tier checks the identities "
-                                                            "on the design's exact rational stand-in"))
-                continue
-            hit = store.get(ident) if store is not None and t == "exact" else None
-            result = hit or _run_one(ident, builder, t, graph)
-            if store is not None and t == "exact" and hit is None:
-                store.put(result)
+                result = _not_applicable(ident, f"n/a: {no_exact}; the sampled tier checks the identities "
+                                                "on the design's exact rational stand-in")
+            else:
+                hit = store.get(ident) if store is not None and t == "exact" else None
+                result = hit or _run_one(ident, builder, t, graph)
+                if store is not None and t == "exact" and hit is None:
+                    store.put(result)
             results.append(result)
+            if on_result is not None:
+                on_result(result)
     for store in verdicts.values():
         if store is not None:
             store.save()

@@ -1,0 +1,200 @@
+"""Generate ``generated/barhinge_kernels.py`` from :mod:`origami_sym.barhinge.kernels_symbolic`.
+
+Steps (as for the design modules of :mod:`origami_sym.codegen.generator`): derive the outputs
+(SymPy), ONE ``sympy.cse`` per kernel (``order="none"``, deterministic), print every line with
+the package's :class:`~origami_sym.codegen.printer.KernelPrinter` (extended by ``atan2``, the one
+function these kernels need beyond ``sqrt``), and wrap it with the header of generated modules
+(generator version, SymPy version, input hash; no timestamps). The kernel lines use only
+``+ - * /``, small integer powers, ``sqrt`` and ``atan2`` bound per call, so the same lines run
+on float64 arrays (NumPy, vectorized over elements) and on mpf scalars (the mpmath twin).
+``origami-sym generate --check`` regenerates the text in memory and diffs it.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import pathlib
+
+import sympy as sp
+
+from origami_sym.codegen.generator import GENERATOR_VERSION
+from origami_sym.codegen.printer import KernelPrinter
+
+SLUG = "barhinge_kernels"
+FILENAME = f"{SLUG}.py"
+
+
+class _Printer(KernelPrinter):
+    def __init__(self):
+        super().__init__({})
+
+    def _print_atan2(self, expr):
+        return f"atan2({self._print(expr.args[0])}, {self._print(expr.args[1])})"
+
+
+def input_hash() -> str:
+    """sha256 of what determines the output: the derivation source, generator and SymPy versions."""
+    src = pathlib.Path(__file__).with_name("kernels_symbolic.py").read_bytes()
+    own = pathlib.Path(__file__).read_bytes()
+    h = hashlib.sha256()
+    for part in (GENERATOR_VERSION.encode(), sp.__version__.encode(), src, own):
+        h.update(len(part).to_bytes(8, "little") + part)
+    return h.hexdigest()
+
+
+def _kernel_lines(name, inputs, params, outputs, doc):
+    reps, reduced = sp.cse(outputs, symbols=sp.numbered_symbols("x"), order="none")
+    pr = _Printer()
+    lines = [f"def {name}(Y, P, F, O):", f'    """{doc} ({len(reps)} intermediates)."""', "    sqrt, atan2 = F"]
+    lines.append("    " + ", ".join(s.name for s in inputs) + " = Y")
+    if params:
+        lines.append("    " + ", ".join(s.name for s in params) + " = P")
+    for s, e in reps:
+        lines.append(f"    {s.name} = {pr.doprint(e)}")
+    for k, e in enumerate(reduced):
+        lines.append(f"    O[{k}] = {pr.doprint(e)}")
+    return lines
+
+
+RUNTIME = r'''
+_CHUNK = 2048  # elements per kernel call: the ~1000 temporaries of a chunk stay in the caches
+_F64 = (_np.sqrt, _np.arctan2)
+
+
+def _run64(kernel, nout, Y, P):
+    """float64 path: Y (n, k) coordinates, P a tuple of scalars or (n,) arrays -> (n, nout)."""
+    Y = _np.asarray(Y, dtype=float)
+    n = Y.shape[0]
+    out = _np.empty((nout, n))
+    P = tuple(_np.broadcast_to(_np.asarray(p, dtype=float), (n,)) for p in P)
+    cols = _np.ascontiguousarray(Y.T)
+    for i in range(0, n, _CHUNK):
+        sl = slice(i, min(n, i + _CHUNK))
+        kernel(tuple(cols[:, sl]), tuple(p[sl] for p in P), _F64, out[:, sl])
+    return out.T
+
+
+def _run_mp(kernel, nout, Y, P, dps):
+    """mpmath twin: the same lines on mpf scalars, one element at a time, at dps digits."""
+    import mpmath
+
+    with mpmath.workdps(dps):
+        F = (mpmath.sqrt, mpmath.atan2)
+        Y = _np.asarray(Y, dtype=object)
+        rows = []
+        for r in range(Y.shape[0]):
+            O = [None] * nout
+            Pr = tuple(mpmath.mpf(p if _np.ndim(p) == 0 else p[r]) for p in P)
+            kernel(tuple(mpmath.mpf(v) for v in Y[r]), Pr, F, O)
+            rows.append([+mpmath.mpf(v) for v in O])
+    return _np.array(rows, dtype=object)
+
+
+def symmetric(upper, k):
+    """(n, k(k+1)/2) upper triangles, row by row -> (n, k, k) symmetric matrices (for tests and
+    small problems; assembly uses the upper triangles directly)."""
+    iu = _np.triu_indices(k)
+    H = _np.empty((upper.shape[0], k, k), dtype=upper.dtype)
+    H[:, iu[0], iu[1]] = upper
+    H[:, iu[1], iu[0]] = upper
+    return H
+
+
+def panel(Y, params):
+    """Panel energy (n,), its stretching part (n,), gradient (n, 12), Hessian upper triangle (n, 78) for corners Y (n, 12) =
+    y00, y10, y01, y11 and PANEL_PARAMS (scalars or (n,) arrays)."""
+    out = _run64(_k_panel, 92, Y, tuple(params))
+    return out[:, 0], out[:, 1], out[:, 2:14], out[:, 14:]
+
+
+def panel_mp(Y, params, dps=50):
+    """mpmath twin of panel (object arrays of mpf)."""
+    out = _run_mp(_k_panel, 92, Y, tuple(params), dps)
+    return out[:, 0], out[:, 1], out[:, 2:14], out[:, 14:]
+
+
+def hinge(Y):
+    """Hinge angle (n,), gradient (n, 15), Hessian upper triangle (n, 120) for Y (n, 15) = o, e, p, q, s."""
+    out = _run64(_k_hinge, 136, Y, ())
+    return out[:, 0], out[:, 1:16], out[:, 16:]
+
+
+def hinge_mp(Y, dps=50):
+    """mpmath twin of hinge (object arrays of mpf)."""
+    out = _run_mp(_k_hinge, 136, Y, (), dps)
+    return out[:, 0], out[:, 1:16], out[:, 16:]
+'''
+
+
+def generate_source() -> str:
+    from origami_sym.barhinge.kernels_symbolic import PANEL_PARAMS, hinge_expressions, panel_expressions
+
+    Yp, Pp, outp, _ = panel_expressions()
+    Yh, _, outh = hinge_expressions()
+    L = [
+        "# Generated by origami_sym.barhinge.kernels_codegen -- DO NOT EDIT. "
+        "Regenerate: python -m origami_sym.barhinge.kernels_codegen",
+        f"# generator-version: {GENERATOR_VERSION}",
+        f"# sympy-version: {sp.__version__}",
+        f"# input-hash: sha256:{input_hash()}",
+        f"# slug: {SLUG}",
+        "# kernels: panel hinge",
+        '"""Bar-and-hinge element kernels (Sec. 2.2), derived in origami_sym.barhinge.kernels_symbolic.',
+        "",
+        "panel(Y, params): energy, gradient, Hessian of one panel (eq:PanelStrain, eq:getBendAngles,",
+        "eq:getBendAngles2 with quadratic densities); hinge(Y): the crease angle of eq:getBetas /",
+        "eq:getGammas with its gradient and Hessian. Vectorized over elements (rows of Y); the _mp",
+        "twins run the same lines on mpmath numbers. No input validation here: use",
+        "origami_sym.barhinge.kernels, which refuses degenerate panels and angles at +-pi.",
+        "Imports NumPy only (mpmath inside the _mp functions).",
+        '"""',
+        "",
+        "import numpy as _np",
+        "",
+        f"GENERATOR_VERSION = {GENERATOR_VERSION!r}",
+        f"SYMPY_VERSION = {sp.__version__!r}",
+        f"INPUT_HASH = {input_hash()!r}",
+        f"PANEL_PARAMS = {tuple(PANEL_PARAMS)!r}",
+        "",
+        "",
+    ]
+    L += _kernel_lines("_k_panel", Yp, Pp, outp, "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient, O[14:92] Hessian upper")
+    L += ["", ""]
+    L += _kernel_lines("_k_hinge", Yh, (), outh, "hinge: O[0] angle, O[1:16] gradient, O[16:136] Hessian upper")
+    L += ["", ""]
+    L += RUNTIME.strip("\n").split("\n")
+    return "\n".join(L) + "\n"
+
+
+def default_path() -> pathlib.Path:
+    from origami_sym.codegen.loader import repo_generated_dir
+
+    return repo_generated_dir() / FILENAME
+
+
+def write(directory=None) -> pathlib.Path:
+    """Write the module atomically into ``directory`` (default: the repository's generated/)."""
+    path = default_path() if directory is None else pathlib.Path(directory) / FILENAME
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".py.tmp")
+    with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(generate_source())
+    tmp.replace(path)
+    return path
+
+
+def diff(directory=None) -> str:
+    """Unified diff from the file on disk to the regenerated text ('' when up to date)."""
+    path = default_path() if directory is None else pathlib.Path(directory) / FILENAME
+    new = generate_source()
+    old = path.read_text(encoding="utf-8") if path.is_file() else None
+    if old == new:
+        return ""
+    a = [] if old is None else old.splitlines(keepends=True)
+    return "".join(difflib.unified_diff(a, new.splitlines(keepends=True), fromfile=f"{path} (on disk)",
+                                        tofile=f"{path} (regenerated)")) or f"{path} missing\n"
+
+
+if __name__ == "__main__":
+    print(f"wrote {write()}")

@@ -1,0 +1,104 @@
+"""Validated access to the generated element kernels (``generated/barhinge_kernels.py``).
+
+The kernels are exact derivatives of the stable angle forms; they hold where every panel
+normal is nonzero and every angle lies in the open interval (-pi, pi) (see
+:mod:`origami_sym.barhinge.kernels_symbolic`). These wrappers refuse the rest with a
+:class:`~origami_sym.errors.BarHingeError` naming the element:
+
+* a degenerate panel or hinge: a normal |n| <= DEGENERATE |edge 1| |edge 2| (collinear or
+  coincident corners) - the angle and its derivatives are undefined there;
+* an angle within ANGLE_MARGIN of +-pi: atan2 jumps by 2 pi there (a crease or panel folded
+  flat onto itself), so the energy is discontinuous and its derivatives meaningless.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from origami_sym.errors import BarHingeError
+
+DEGENERATE = 1e-12
+ANGLE_MARGIN = 1e-6
+
+
+def module():
+    from origami_sym.codegen.loader import load
+
+    return load("barhinge_kernels")
+
+
+def _cross(a, b):
+    return np.cross(a, b)
+
+
+def _check_normals(normals, edges, what, index_offset=0):
+    for (n, (e1, e2)) in zip(normals, edges):
+        size = np.linalg.norm(n, axis=-1)
+        scale = np.linalg.norm(e1, axis=-1) * np.linalg.norm(e2, axis=-1)
+        bad = ~(size > DEGENERATE * scale)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise BarHingeError(f"degenerate {what} {k + index_offset}: collinear or coincident corners "
+                                f"(|normal| = {size[k]:.3g}, edge lengths product {scale[k]:.3g})")
+
+
+def _angles(d, n, m):
+    return np.arctan2(np.einsum("...i,...i", d, np.cross(n, m)) / np.linalg.norm(d, axis=-1),
+                      np.einsum("...i,...i", n, m))
+
+
+def _check_angles(angle, what):
+    bad = ~(np.pi - np.abs(angle) >= ANGLE_MARGIN)
+    if bad.any():
+        k = np.unravel_index(int(np.flatnonzero(bad)[0]), angle.shape)
+        raise BarHingeError(f"{what} {k[0]} has angle {float(angle[k]):.9g}, within {ANGLE_MARGIN:g} of +-pi: "
+                            "the element is folded flat onto itself, outside the domain (-pi, pi) of the kernels")
+
+
+def panel_corners_check(Y):
+    """Y (n, 4, 3) corners y00, y10, y01, y11: refuse degenerate panels and psi near +-pi;
+    returns psi_1, psi_2 (n, 2) (eq:getBendAngles, eq:getBendAngles2)."""
+    y00, y10, y01, y11 = (Y[:, k] for k in range(4))
+    a, b, c, d, p, q = y10 - y00, y01 - y00, y11 - y10, y11 - y01, y11 - y00, y01 - y10
+    normals = [_cross(a, b), _cross(d, c), _cross(a, c), _cross(d, b)]
+    _check_normals(normals, [(a, b), (d, c), (a, c), (d, b)], "panel")
+    psi = np.stack([_angles(q, normals[0], normals[1]), _angles(p, normals[2], normals[3])], axis=-1)
+    _check_angles(psi, "panel")
+    return psi
+
+
+def panel(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
+    """Energy (n,), stretching part (n,), gradient (n, 12), Hessian upper triangle (n, 78) of n panels.
+
+    Y (n, 4, 3) corners y00, y10, y01, y11; inv_lengths (n, 4) 1 / reference lengths of the bars
+    a, b (edges) and p, q (diagonals) of eq:PanelStrain; ws, wb scalars or (n,) (area times
+    l^alpha_s, l^alpha_b); Hs (4, 4) symmetric; Hb (2, 2) or (n, 2, 2) symmetric."""
+    Y = np.asarray(Y, dtype=float)
+    if check:
+        panel_corners_check(Y)
+    Hs, Hb = np.asarray(Hs, dtype=float), np.asarray(Hb, dtype=float)
+    iu4 = np.triu_indices(4)
+    params = [inv_lengths[:, k] for k in range(4)] + [ws, wb] + [Hs[i, j] for i, j in zip(*iu4)]
+    params += [Hb[..., 0, 0], Hb[..., 0, 1], Hb[..., 1, 1]]
+    return module().panel(Y.reshape(len(Y), 12), params)
+
+
+def hinge_check(Y):
+    """Y (n, 5, 3) = o, e, p, q, s: refuse degenerate hinges and angles near +-pi; returns the angles."""
+    o, e, p, q, s = (Y[:, k] for k in range(5))
+    nA, nB = _cross(e - o, p - o), _cross(s - q, o - q)
+    _check_normals([nA, nB], [(e - o, p - o), (s - q, o - q)], "hinge")
+    angle = _angles(e - o, nA, nB)
+    _check_angles(angle, "hinge")
+    return angle
+
+
+def hinge(Y, check=True):
+    """Angle (n,), gradient (n, 15), Hessian upper triangle (n, 120) of n hinges Y (n, 5, 3)."""
+    Y = np.asarray(Y, dtype=float)
+    if check:
+        hinge_check(Y)
+    return module().hinge(Y.reshape(len(Y), 15))
+
+
+__all__ = ["ANGLE_MARGIN", "DEGENERATE", "hinge", "hinge_check", "module", "panel", "panel_corners_check"]

@@ -1,0 +1,154 @@
+"""Newton's method with a backtracking line search for the bar-and-hinge equilibrium problem.
+
+Minimizes Pi(y) = E_tot(y) - f.y (eq:TotalBarHingeEnergy plus the work of dead loads f) over
+the free dofs; the clamped dofs keep their values.
+
+* Direction: solve (H + mu I) dx = -g with SciPy's SuperLU (``scipy.sparse.linalg.splu``,
+  ordering MMD_AT_PLUS_A for the symmetric pattern). Indefinite Hessians (buckling, saddles of
+  the initial guess) are handled by a shift: mu starts at 0 (or a tenth of the last accepted
+  shift); while the factorization fails or dx is not a descent direction
+  (g.dx >= -1e-12 |g| |dx|), mu grows by 10x from 1e-8 mean|diag H|. A factorization of an
+  indefinite matrix can still give a descent direction; the line search keeps it safe.
+* Step: Armijo backtracking (c = 1e-4, halving) on Pi; a trial point outside the kernels'
+  domain (degenerate panel, angle at +-pi) counts as Pi = +inf. Every accepted step lowers Pi.
+* Convergence: |g_free|_2 <= max(gtol g_ref, floor), g_ref = |g_free(y0)|_2 (the gradient of
+  the starting point of this solve), floor = 64 eps |s_free|_2 with s the per-dof sum of the
+  magnitudes of all element gradient contributions (the size of the gradient's own round-off),
+  or Pi stagnating at round-off (|dPi| <= 64 eps |Pi|) once the gradient is within 1e3 x floor.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+
+from origami_sym.errors import BarHingeError
+
+EPS = np.finfo(float).eps
+SOLVER = "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)"
+
+
+@dataclass
+class NewtonOptions:
+    gtol: float = 1e-10
+    max_iter: int = 60
+    armijo: float = 1e-4
+    max_backtracks: int = 40
+
+
+@dataclass
+class NewtonReport:
+    converged: bool
+    iterations: int
+    grad_norm: float
+    grad_ref: float
+    grad_floor: float
+    energies: tuple  # (E_str, E_bend, E_fold) at the end
+    work: float  # f.(y - y0)
+    history: list = field(default_factory=list)  # per iteration: Pi, |g|, step, shift
+    solver: str = SOLVER
+    seconds: float = 0.0
+    reason: str = ""
+
+
+class _Problem:
+    def __init__(self, system, forces, y0):
+        self.system = system
+        self.f = None if forces is None else np.asarray(forces, dtype=float).reshape(-1)
+        self.y0 = y0.reshape(-1).copy()
+
+    def potential(self, y):
+        try:
+            E = self.system.energy(y.reshape(self.system.x.shape))
+        except BarHingeError:
+            return np.inf, None
+        work = 0.0 if self.f is None else float(self.f @ (y - self.y0))
+        return sum(E) - work, E
+
+
+def _direction(H, g, mu_start):
+    diag = np.abs(H.diagonal())
+    dscale = float(np.mean(diag)) if diag.size else 1.0
+    mu = mu_start
+    eye = sps.identity(H.shape[0], format="csc")
+    Hc = H.tocsc()
+    for _ in range(40):
+        try:
+            lu = spla.splu(Hc + mu * eye if mu else Hc, permc_spec="MMD_AT_PLUS_A")
+            dx = -lu.solve(g)
+            gd = float(g @ dx)
+            if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
+                return dx, mu
+        except RuntimeError:  # exactly singular factor
+            pass
+        mu = max(10 * mu, 1e-8 * dscale)
+    raise BarHingeError("Newton: no descent direction even with a large shift (the Hessian is not finite?)")
+
+
+def newton(system, y0, forces=None, options=None, callback=None):
+    """Relax ``y0`` (vertex array) with the clamped vertices of ``system`` fixed at their values in
+    ``y0``; ``forces`` (same shape) are dead loads. Returns (y, NewtonReport)."""
+    opt = options or NewtonOptions()
+    t0 = time.perf_counter()
+    y = np.array(y0, dtype=float).reshape(-1)
+    if not np.all(np.isfinite(y)):
+        raise BarHingeError("initial vertex positions contain non-finite values")
+    prob = _Problem(system, forces, y)
+    free = system.free
+    pi, E = prob.potential(y)
+    if not np.isfinite(pi):
+        system.energy(y.reshape(system.x.shape))  # raises the kernel's message
+    history, mu, g_ref, reason = [], 0.0, None, "max_iter"
+    converged = False
+    for it in range(opt.max_iter + 1):
+        E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
+        g = g_full[free] - (0.0 if prob.f is None else prob.f[free])
+        gn = float(np.linalg.norm(g))
+        floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
+        if g_ref is None:
+            g_ref = gn
+        history.append({"iteration": it, "Pi": pi, "grad_norm": gn, "shift": mu})
+        if callback is not None:
+            callback(it, y, gn)
+        if gn <= max(opt.gtol * g_ref, floor) or system.n_free == 0:
+            converged, reason = True, "gradient"
+            break
+        if it == opt.max_iter:
+            break
+        dx, mu = _direction(H, g, mu / 10)
+        slope = float(g @ dx)
+        t, accepted = 1.0, False
+        for _ in range(opt.max_backtracks):
+            trial = y.copy()
+            trial[free] += t * dx
+            pi_t, _ = prob.potential(trial)
+            if pi_t <= pi + opt.armijo * t * slope:
+                accepted = True
+                break
+            t *= 0.5
+        if not accepted:
+            if gn <= 1e3 * floor or abs(pi_t - pi) <= 64 * EPS * abs(pi):
+                converged, reason = gn <= 1e3 * floor, "round-off stagnation"
+            else:
+                reason = "line search failed"
+            break
+        history[-1]["step"] = t
+        stagnated = abs(pi - pi_t) <= 64 * EPS * abs(pi)
+        y, pi = trial, pi_t
+        if stagnated and gn <= 1e3 * floor:
+            E, g_full, _, scale = system.derivatives(y.reshape(system.x.shape))
+            gn = float(np.linalg.norm(g_full[free] - (0.0 if prob.f is None else prob.f[free])))
+            converged, reason = True, "round-off stagnation"
+            history.append({"iteration": it + 1, "Pi": pi, "grad_norm": gn, "shift": mu})
+            break
+    work = 0.0 if prob.f is None else float(prob.f @ (y - prob.y0))
+    report = NewtonReport(converged, history[-1]["iteration"], gn, g_ref, floor, tuple(E), work, history,
+                          seconds=time.perf_counter() - t0, reason=reason)
+    return y.reshape(system.x.shape), report
+
+
+__all__ = ["NewtonOptions", "NewtonReport", "SOLVER", "newton"]

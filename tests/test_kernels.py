@@ -1,0 +1,226 @@
+"""Generated bar-and-hinge element kernels (origami_sym.barhinge.kernels_symbolic -> generated/).
+
+Derivatives are checked against central finite differences of the mpmath twin at 40 digits
+(step 1e-12: truncation ~1e-24, round-off ~1e-28, so the difference quotient is a
+high-precision reference), and the float64 kernels against the twin. These are sampled
+high-precision checks, not exact ones.
+"""
+
+import mpmath
+import numpy as np
+import pytest
+
+from origami_sym.barhinge import kernels
+from origami_sym.barhinge.energy import BarHingeModel, energies
+from origami_sym.barhinge.pattern import mechanism_deformation, pattern_for
+from origami_sym.errors import BarHingeError
+from origami_sym.kinematics.numeric import NumericMechanism
+from origami_sym.relax.assembly import System
+
+DPS = 40
+H = mpmath.mpf("1e-12")
+PANEL_HS = np.array([[2.0, 0.3, 0.1, 0.0], [0.3, 1.5, 0.0, 0.2], [0.1, 0.0, 1.0, 0.4], [0.0, 0.2, 0.4, 1.2]])
+PANEL_HB = np.array([[1.3, 0.4], [0.4, 0.9]])
+
+
+def _mod():
+    return kernels.module()
+
+
+def _panel_params(Y):
+    inv = np.array([1 / 1.1, 1 / 0.9, 1 / 1.4, 1 / 1.3])
+    iu = np.triu_indices(4)
+    return list(inv) + [0.7, 1.9] + [PANEL_HS[i, j] for i, j in zip(*iu)] + [PANEL_HB[0, 0], PANEL_HB[0, 1], PANEL_HB[1, 1]]
+
+
+def _fd_check(value_grad_hess_mp, y, n):
+    """mp central differences of value (-> gradient) and gradient (-> Hessian) at y (n,)."""
+    with mpmath.workdps(DPS):
+        v, g, h = value_grad_hess_mp(np.array([mpmath.mpf(float(t)) for t in y], dtype=object))
+        fd_g, fd_h = [], []
+        for k in range(n):
+            yp, ym = y.astype(object).copy(), y.astype(object).copy()
+            yp[k] = mpmath.mpf(float(y[k])) + H
+            ym[k] = mpmath.mpf(float(y[k])) - H
+            vp, gp, _ = value_grad_hess_mp(yp)
+            vm, gm, _ = value_grad_hess_mp(ym)
+            fd_g.append((vp - vm) / (2 * H))
+            fd_h.append([(a - b) / (2 * H) for a, b in zip(gp, gm)])
+        g_err = max(abs(a - b) for a, b in zip(g, fd_g)) / max(1, max(abs(a) for a in g))
+        iu = np.triu_indices(n)
+        Hmp = np.array(h, dtype=object)
+        h_err = max(abs(Hmp[t] - fd_h[i][j]) for t, (i, j) in enumerate(zip(*iu))) / max(1, max(abs(a) for a in h))
+        return float(g_err), float(h_err), (v, g, h)
+
+
+def _panel_mp(Y):
+    P = _panel_params(None)
+    E, Es, g, h = _mod().panel_mp(Y.reshape(1, 12), P, dps=DPS)
+    return E[0], list(g[0]), list(h[0])
+
+
+def _hinge_mp(Y):
+    a, g, h = _mod().hinge_mp(Y.reshape(1, 15), dps=DPS)
+    return a[0], list(g[0]), list(h[0])
+
+
+def _random_panel(rng, bend):
+    base = np.array([[0, 0, 0], [1.0, 0.1, 0], [0.2, 0.9, 0], [1.2, 1.0, 0]])
+    Y = base + 0.15 * rng.normal(size=(4, 3))
+    if not bend:
+        Y[:, 2] = 0.0  # flat: psi_1 = psi_2 = 0
+    return Y.reshape(-1)
+
+
+@pytest.mark.parametrize("bend", [True, False], ids=["random", "flat"])
+def test_panel_derivatives_against_mp_finite_differences(bend):
+    rng = np.random.default_rng(3 if bend else 4)
+    for _ in range(2):
+        y = _random_panel(rng, bend)
+        g_err, h_err, (E, g, h) = _fd_check(_panel_mp, y, 12)
+        assert g_err < 1e-20 and h_err < 1e-20
+        E64, Es64, g64, h64 = _mod().panel(y.reshape(1, 12), _panel_params(None))
+        assert abs(E64[0] - float(E)) <= 1e-13 * abs(float(E))
+        assert np.max(np.abs(g64[0] - np.array(g, dtype=float))) <= 1e-12 * np.max(np.abs(np.array(g, dtype=float)))
+        assert np.max(np.abs(h64[0] - np.array(h, dtype=float))) <= 1e-11 * np.max(np.abs(np.array(h, dtype=float)))
+        if not bend:
+            assert np.max(np.abs(kernels.panel_corners_check(y.reshape(1, 4, 3)))) == 0.0
+
+
+def _hinge_at(angle, rng):
+    """A hinge o, e, p, q, s whose angle is ``angle`` (panel A in the plane z = 0, B rotated)."""
+    o, e = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    p = np.array([0.3, 1.0, 0.0])
+    # panel B = triangle (q, s, o) on the other side of the crease: rotate (x, -y) points about e1
+    c, s_ = np.cos(angle), np.sin(angle)
+    R = np.array([[1, 0, 0], [0, c, -s_], [0, s_, c]])
+    q, s = R @ np.array([-0.2, -1.0, 0.0]), R @ np.array([0.9, -1.1, 0.0])
+    Y = np.stack([o, e, p, q, s]) + 1e-3 * rng.normal(size=(5, 3)) * (abs(angle) < 3)
+    return Y.reshape(-1)
+
+
+@pytest.mark.parametrize("angle", [0.4, -1.9, np.pi - 1e-3, -(np.pi - 1e-3)], ids=["random", "obtuse", "near+pi", "near-pi"])
+def test_hinge_derivatives_against_mp_finite_differences(angle):
+    rng = np.random.default_rng(5)
+    y = _hinge_at(angle, rng)
+    a64 = kernels.hinge(y.reshape(1, 5, 3))[0][0]
+    assert abs(abs(a64) - abs(angle)) < 1e-2 and np.sign(a64) == np.sign(angle)
+    g_err, h_err, (a, g, h) = _fd_check(_hinge_mp, y, 15)
+    assert g_err < 1e-18 and h_err < 1e-18
+    _, g64, h64 = _mod().hinge(y.reshape(1, 15))
+    gm, hm = np.array(g, dtype=float), np.array(h, dtype=float)
+    # near +-pi the angle's derivatives are O(1) but formed from sines of O(1e-3): relative 1e-9
+    assert np.max(np.abs(g64[0] - gm)) <= 1e-9 * np.max(np.abs(gm))
+    assert np.max(np.abs(h64[0] - hm)) <= 1e-9 * np.max(np.abs(hm))
+
+
+def test_hinge_angle_is_the_fold_angle_of_eq_getBetas():
+    """beta and gamma from the hinge kernel equal energy.fold_angles on a mechanism state."""
+    from origami_sym.barhinge.energy import fold_angles
+    from origami_sym.designs.parse import parse_design
+
+    design = parse_design("miura()")
+    pattern = pattern_for(design, 0.25, 3, 3)
+    y = mechanism_deformation(pattern, NumericMechanism(design).state(0.4))
+    system = System(pattern, BarHingeModel())
+    angle = kernels.hinge(y.reshape(-1, 3)[system.hinge_vertices])[0]
+    beta, gamma = fold_angles(y)
+    np.testing.assert_allclose(angle[:system.n_beta], beta.ravel(), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(angle[system.n_beta:], gamma.ravel(), rtol=0, atol=1e-13)
+
+
+def test_angles_at_pi_are_refused():
+    y = _hinge_at(np.pi - 1e-8, np.random.default_rng(0))
+    with pytest.raises(BarHingeError, match="within 1e-06 of \\+-pi"):
+        kernels.hinge(y.reshape(1, 5, 3))
+
+
+def test_degenerate_panel_is_refused():
+    Y = np.array([[[0, 0, 0], [1.0, 0, 0], [2.0, 0, 0], [3.0, 0, 0]]])  # collinear corners
+    with pytest.raises(BarHingeError, match="degenerate panel 0"):
+        kernels.panel(Y, np.ones((1, 4)), 1.0, 1.0, np.eye(4), np.eye(2))
+    Y = np.array([[[0, 0, 0], [0.0, 0, 0], [0, 1.0, 0], [1.0, 1.0, 0]]])  # coincident corners
+    with pytest.raises(BarHingeError, match="degenerate panel"):
+        kernels.panel(Y, np.ones((1, 4)), 1.0, 1.0, np.eye(4), np.eye(2))
+
+
+@pytest.fixture(params=["miura", "eggbox", "generic"])
+def setup(request, paper_miura, paper_eggbox, generic):
+    design = {"miura": paper_miura, "eggbox": paper_eggbox, "generic": generic}[request.param]
+    return design, pattern_for(design, ell=0.25, M=4, N=3), NumericMechanism(design)
+
+
+def test_kernel_energy_equals_energy_module(setup):
+    design, pattern, mech = setup
+    rng = np.random.default_rng(7)
+    model = BarHingeModel(alpha_s=-2.5, alpha_f=0.5, bending_hessians=np.stack([PANEL_HB, np.eye(2), 2 * np.eye(2), PANEL_HB]))
+    y = mechanism_deformation(pattern, mech.state(0.15)) + 0.003 * rng.normal(size=pattern.shape + (3,))
+    ref = energies(pattern, y, model, arrays=False)
+    system = System(pattern, model)
+    (Es, Eb, Ef), _, _, _ = system.derivatives(y)
+    for a, b in ((Es, ref["E_str"]), (Eb, ref["E_bend"]), (Ef, ref["E_fold"])):
+        assert abs(a - b) <= 1e-12 * abs(b)
+    assert np.allclose(system.energy(y), (ref["E_str"], ref["E_bend"], ref["E_fold"]), rtol=1e-12, atol=0)
+
+
+def test_rigid_motion_has_zero_energy_and_gradient(setup):
+    design, pattern, mech = setup
+    x = pattern.reference()
+    c, s = np.cos(0.7), np.sin(0.7)
+    Q = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+    y = x @ Q.T + np.array([0.3, -0.2, 0.5])
+    system = System(pattern, BarHingeModel())
+    E, g, Hm, scale = system.derivatives(y)
+    assert max(E) <= 1e-25 * pattern.ell ** -3
+    # the gradient vanishes to its own round-off scale (sum of |element contributions|)
+    assert np.linalg.norm(g) <= 1e-13 * np.linalg.norm(scale) + 1e-12
+
+
+def test_mechanism_state_has_no_stretching_or_bending_energy(setup):
+    design, pattern, mech = setup
+    y = mechanism_deformation(pattern, mech.state(0.3))
+    system = System(pattern, BarHingeModel())
+    (Es, Eb, Ef), g, _, scale = system.derivatives(y)
+    assert Es <= 1e-26 * pattern.ell ** -3 and Eb <= 1e-24
+    assert Ef > 1e-3  # the creases did fold
+    # the Hessian along the mechanism: the stretching+bending part of the gradient is round-off
+    system0 = System(pattern, BarHingeModel(alpha_f=50.0))  # fold energy scaled away (l^50)
+    _, g0, _, scale0 = system0.derivatives(y)
+    assert np.linalg.norm(g0) <= 1e-12 * np.linalg.norm(scale0) + 1e-10
+
+
+def test_each_angle_convention_adds_the_boundary_creases(setup):
+    """'each' = 'both' + the fold energy of the first vertex row's beta and first column's gamma."""
+    from origami_sym.barhinge.energy import fold_angles
+
+    design, pattern, mech = setup
+    y = mechanism_deformation(pattern, mech.state(0.25))
+    model = BarHingeModel()
+    Eb = System(pattern, model).energy(y)[2]
+    Ee = System(pattern, model, fold_convention="each").energy(y)[2]
+    beta, gamma = fold_angles(y)
+    beta0, gamma0 = fold_angles(pattern.reference())
+    A = pattern.panel_areas()
+    extra = 0.5 * (np.sum(A[0, 1:] * (beta - beta0)[0] ** 2) + np.sum(A[1:, 0] * (gamma - gamma0)[:, 0] ** 2))
+    assert abs(Ee - Eb - extra * pattern.ell ** model.alpha_f) <= 1e-12 * Ee
+
+
+def test_generated_kernels_are_up_to_date_and_deterministic():
+    """generated/barhinge_kernels.py is byte-identical to a fresh generation under another hash seed."""
+    import os
+    import pathlib
+    import subprocess
+    import sys
+
+    from origami_sym.barhinge import kernels_codegen
+
+    root = pathlib.Path(__file__).resolve().parent.parent
+    code = ("import sys, hashlib; from origami_sym.barhinge.kernels_codegen import generate_source; "
+            "sys.stdout.write(hashlib.sha256(generate_source().encode()).hexdigest())")
+    env = dict(os.environ, PYTHONHASHSEED="12345", PYTHONPATH=str(root))
+    digest = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    import hashlib
+
+    on_disk = (root / "generated" / kernels_codegen.FILENAME).read_bytes()
+    assert digest == hashlib.sha256(on_disk).hexdigest()
+    assert b"DO NOT EDIT" in on_disk.split(b"\n")[0] and b"input-hash: sha256:" in on_disk

@@ -39,3 +39,8 @@ class IntervalError(OrigamiSymError, ValueError):
 class BarHingeError(OrigamiSymError, ValueError):
     """Bad input to the bar-and-hinge model or the recovery construction (cell size, fields,
     exponents, vertex arrays); the message names the quantity and its value."""
+
+
+class SceneError(BarHingeError):
+    """A bad relaxation scene (boundary conditions, loads, scene file); the message names the key,
+    side or value that is wrong."""

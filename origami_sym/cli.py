@@ -76,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_generate_parser(sub)
 
     add_recovery_parser(sub)
+    from origami_sym.relax.command import add_relax_parser
+
+    add_relax_parser(sub)
 
     sh = sub.add_parser("show", help="print the derived closed form of a quantity")
     sh.add_argument("design", metavar="DESIGN")
@@ -122,6 +125,10 @@ def main(argv=None) -> int:
             from origami_sym.barhinge.cli import cmd_recovery
 
             return cmd_recovery(args)
+        if args.command == "relax":
+            from origami_sym.relax.command import cmd_relax
+
+            return cmd_relax(args)
         if args.command == "soft-mode":
             from origami_sym.surface.cli import cmd_soft_mode
 

@@ -48,6 +48,11 @@ def markdown_table(result):
                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in result["levels"]:
             s = r["effective_surface"]
+            if s is None:
+                lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['free_dofs']} | {r['clamped']} | {_e(r['E_final'])} "
+                             f"| {r['work']:.3g} | {r['iterations']} ({r['load_steps']}) | {r['grad_norm']:.2e} "
+                             f"| {r['converged']} | (too few cells) | | | {r['nu_reference']:.3f} | |")
+                continue
             ratio = "n/a" if s["in_plane_ratio_median"] is None else f"{s['in_plane_ratio_median']:.3f}"
             oop = "n/a" if s["out_of_plane_ratio_median"] is None else f"{s['out_of_plane_ratio_median']:.3f}"
             lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['free_dofs']} | {r['clamped']} | {_e(r['E_final'])} "

@@ -99,7 +99,7 @@ def _loaded_level(design, plan, level, model, cells, fold_convention, options, k
     system = System(pattern, model, fold_convention=fold_convention)
     y, summary = relax(system, x, clamps, forces=forces, load_steps=plan.load_steps, options=options)
     surf = effective_surface(pattern, x, y)
-    arrays = surf.pop("arrays")
+    arrays = surf.pop("arrays") if surf is not None else None
     state = NumericMechanism(design).state(0.0)
     row = {"ell": ell, "level": level, **summary, "clamps": [c.label for c in clamps], "effective_surface": surf,
            "nu_reference": float(state.nu), "signGC_bend_expected": int(np.sign(state.nu)),

@@ -48,7 +48,9 @@ def _forms(Y):
 def effective_surface(pattern, x, y, interior=1):
     """Gauss curvature, normal curvatures and Poisson ratios of the cell-averaged surface of y
     (x the reference vertices); statistics over the cells at least ``interior`` + 1 cells from
-    the border (the finite differences need one neighbour)."""
+    the border (the finite differences need one neighbour); None for fewer than 2 interior + 3 cells."""
+    if min(pattern.M, pattern.N) < 2 * interior + 3:
+        return None  # too few cells for centred differences away from the border
     Y, X = cell_average(pattern, y), cell_average(pattern, x)
     Ym, Yn, (E, F, G), (L, Mf, Nf) = _forms(Y)
     Xm, Xn, _, _ = _forms(X)

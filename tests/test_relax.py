@@ -1,0 +1,210 @@
+"""Equilibrium solver: Newton, boundary conditions, loads, scenes, the recovery relaxation."""
+
+import json
+
+import numpy as np
+import pytest
+
+from origami_sym.barhinge.energy import BarHingeModel
+from origami_sym.barhinge.pattern import pattern_for
+from origami_sym.errors import SceneError
+from origami_sym.relax import boundary as bc
+from origami_sym.relax.assembly import System
+from origami_sym.relax.newton import newton
+from origami_sym.relax.scene import load_scene_file
+from origami_sym.relax.solve import relax
+
+
+@pytest.fixture
+def small(paper_miura):
+    pattern = pattern_for(paper_miura, 0.25, 4, 4)
+    x = pattern.reference()
+    rng = np.random.default_rng(1)
+    y = x + 0.01 * rng.normal(size=x.shape)
+    clamped = bc.strip(pattern, 1)
+    return pattern, x, y, clamped
+
+
+def test_newton_converges_quadratically(small):
+    pattern, x, y, clamped = small
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    _, rep = newton(system, y)
+    assert rep.converged
+    g = [h["grad_norm"] for h in rep.history]
+    # convergence order log(g_k+1 / g_k) / log(g_k / g_k-1) on the steps above the round-off floor
+    orders = [np.log(g[k + 1] / g[k]) / np.log(g[k] / g[k - 1]) for k in range(1, len(g) - 1)
+              if g[k + 1] > 1e3 * rep.grad_floor and g[k] < 1e-2 * g[0]]
+    assert orders and min(orders) > 1.8
+    assert all(h.get("shift", 0) == 0 for h in rep.history)
+
+
+def test_energy_decreases_and_clamped_vertices_stay(small, paper_miura):
+    """From a rough start (random displacements of 0.3 l: the Hessian is indefinite there) every
+    accepted step lowers the energy, and the clamped vertices keep their values bit for bit."""
+    pattern, x, _, clamped = small
+    rng = np.random.default_rng(2)
+    y0 = x + 0.3 * pattern.ell * rng.normal(size=x.shape)
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    y, rep = newton(system, y0)
+    pis = [h["Pi"] for h in rep.history]
+    assert all(b <= a for a, b in zip(pis, pis[1:]))
+    assert rep.converged
+    assert np.array_equal(y[clamped], y0[clamped])
+    assert max(h["shift"] for h in rep.history) > 0  # the indefinite start needed the shift
+
+
+def test_rigid_motion_of_a_clamped_side_is_followed_with_zero_energy(paper_miura):
+    """Clamp one side and rotate it (load stepping): the free sheet follows rigidly, E -> 0."""
+    pattern = pattern_for(paper_miura, 0.25, 3, 3)
+    x = pattern.reference()
+    left = bc.side(pattern, "left", 1)
+    motion = bc.Motion(np.array([0.3, 1.0, 0.2]), 0.4, x[left].mean(axis=0), np.array([0.1, 0.0, 0.2]))
+    system = System(pattern, BarHingeModel())
+    y, summary = relax(system, x, [bc.Clamp(left, motion)], load_steps=4)
+    assert summary["converged"] and summary["load_steps"] == 4
+    z = motion.apply(x)
+    # eq:PanelStrain gives panel (i, j) its bottom and left edges and both diagonals, so the top
+    # and right edges of the last panel are in no strain: the corner vertex is held by one diagonal
+    # and the bending angles only, a floppy corner that may turn in the panel's plane
+    corner = np.zeros(pattern.shape, bool)
+    corner[-1, -1] = True
+    np.testing.assert_allclose(y[~corner], z[~corner], atol=1e-9)
+    y00, y10, y01, y11 = y[-2, -2], y[-1, -2], y[-2, -1], y[-1, -1]
+    assert abs(np.linalg.norm(y11 - y00) - np.linalg.norm(z[-1, -1] - z[-2, -2])) < 1e-9
+    assert abs(np.dot(np.cross(y10 - y00, y01 - y00), y11 - y00)) < 1e-9
+    assert summary["E_final"]["total"] < 1e-16
+
+
+def test_forces_do_work_and_balance(paper_miura):
+    """A point load on the free side of a clamped sheet: at equilibrium the internal gradient
+    equals the force on the free dofs, and the work is positive."""
+    pattern = pattern_for(paper_miura, 0.25, 3, 3)
+    x = pattern.reference()
+    left = bc.side(pattern, "left", 1)
+    right = bc.side(pattern, "right")
+    right[-1, -1] = False  # not on the floppy corner (see the test above)
+    f = bc.point_force(pattern, right, [0.0, 0.0, 1e-3])
+    system = System(pattern, BarHingeModel())
+    y, summary = relax(system, x, [bc.Clamp(left)], forces=f, load_steps=2)
+    assert summary["converged"] and summary["work"] > 0
+    _, g, _, _ = system.derivatives(y)
+    free = system.free
+    np.testing.assert_allclose(g[free], f.reshape(-1)[free], atol=1e-9 * np.abs(f).max() + summary["grad_norm"])
+    total = bc.distributed_force(pattern, [0, 0, 2.0]).sum(axis=(0, 1))
+    assert abs(total[2] - 2.0 * pattern.panel_areas().sum()) < 1e-12
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: bc.side(p, "front"), "unknown side 'front'"),
+    (lambda p: bc.indices(p, [[99, 0]]), "not in the pattern"),
+    (lambda p: bc.Motion([0, 0, 1], float("nan")), "must be a finite number|non-finite"),
+    (lambda p: bc.Motion([0, 0, 0], 0.1), "nonzero vector"),
+    (lambda p: bc.point_force(p, bc.side(p, "top"), [0, np.inf, 0]), "non-finite"),
+])
+def test_bad_boundary_input_is_named(paper_miura, make, message):
+    pattern = pattern_for(paper_miura, 0.25, 3, 3)
+    with pytest.raises(SceneError, match=message):
+        make(pattern)
+
+
+def test_clamp_leaving_a_rigid_motion_free_is_refused(paper_miura):
+    pattern = pattern_for(paper_miura, 0.25, 3, 3)
+    x = pattern.reference()
+    system = System(pattern, BarHingeModel())
+    with pytest.raises(SceneError, match="no vertex is clamped"):
+        relax(system, x, [])
+    two = bc.indices(pattern, [[0, 0], [2, 0]])
+    with pytest.raises(SceneError, match="collinear"):
+        relax(system, x, [bc.Clamp(two)])
+
+
+def _scene(tmp_path, text):
+    p = tmp_path / "scene.toml"
+    p.write_text(text)
+    return p
+
+
+def test_scene_file_round_trip(tmp_path, paper_miura):
+    path = _scene(tmp_path, """
+levels = [2]
+cells = [3, 3]
+[model]
+alpha_s = -2.5
+[[clamp]]
+side = "left"
+cells = 1
+[[clamp]]
+side = "right"
+cells = 1
+[clamp.rotate]
+axis = [0, 1, 0]
+angle = 0.05
+[[force]]
+all = true
+density = [0, 0, -1e-4]
+""")
+    plan, settings = load_scene_file(path)
+    assert settings == {"levels": [2], "cells": [3, 3], "alpha_s": -2.5}
+    pattern = pattern_for(paper_miura, 0.25, 3, 3)
+    clamps, forces = plan.build(pattern, pattern.reference())
+    assert len(clamps) == 2 and clamps[1].motion.angle == 0.05 and forces.shape == pattern.shape + (3,)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[[clamp]]\nside = 'left'\ncolour = 1\n", "unknown key 'colour' in clamp\\[0\\]"),
+    ("[[clamp]]\nside = 'middle'\n", "unknown side 'middle'"),
+    ("speed = 3\n[[clamp]]\nside = 'left'\n", "unknown key 'speed'"),
+    ("[[clamp]]\nside = 'left'\n[clamp.rotate]\naxis = [0, 1, 0]\nangle = inf\n", "finite number"),
+    ("levels = [3]\n", "at least one \\[\\[clamp\\]\\]"),
+    ("[[clamp]]\nside = 'left'\n[[force]]\nside = 'top'\nvector = [0, 0, nan]\n", "finite number"),
+    ("[[clamp\n", "not valid TOML"),
+])
+def test_bad_scene_files_give_one_line_errors(tmp_path, text, message):
+    with pytest.raises(SceneError, match=message) as info:
+        load_scene_file(_scene(tmp_path, text))
+    assert "\n" not in str(info.value)
+
+
+def test_recovery_relaxation_lowers_the_constructed_energy(paper_miura):
+    """Item 5: E_relaxed <= E_constructed (here at l = 2^-3 for the Miura bend mode)."""
+    from origami_sym.relax.recovery_scene import recovery_level
+    from origami_sym.surface.output import compute_mode
+
+    mode = compute_mode(paper_miura, "bend", n=(21, 21))
+    r = recovery_level(mode, 3, BarHingeModel())
+    assert r["converged"]
+    assert r["E_final"]["total"] <= r["E_initial"]["total"]
+    assert 0 < r["E_relaxed_over_E_constructed"] < 1
+    assert r["clamped"] > 0 and r["free_dofs"] == 3 * (r["vertices"] - r["clamped"])
+
+
+def test_run_relax_schema_and_outputs(tmp_path):
+    from origami_sym.relax.run import run_relax
+
+    path = _scene(tmp_path, "design = \"miura()\"\nlevels = [2]\ncells = [3, 3]\n[[clamp]]\nside = \"left\"\ncells = 1\n"
+                            "[[clamp]]\nside = \"right\"\ncells = 1\n[clamp.rotate]\naxis = [0, 1, 0]\nangle = 0.04\n")
+    out = tmp_path / "out"
+    result = run_relax(None, scene=path, out=out)
+    row = result["levels"][0]
+    for key in ("ell", "level", "vertices", "free_dofs", "clamped", "E_initial", "E_final", "iterations",
+                "grad_norm", "converged", "solver", "fold_convention"):
+        assert key in row
+    assert set(row["E_final"]) == {"str", "bend", "fold", "total"}
+    assert row["converged"] and row["fold_convention"] == "both"
+    for name in ("reference_2.fold", "initial_2.fold", "relaxed_2.fold", "table.md", "table.json", "relaxed_2.png"):
+        assert (out / name).is_file()
+    doc = json.loads((out / "relaxed_2.fold").read_text())
+    n = len(doc["vertices_coords"])
+    assert len(doc["vertices_origamisym:clamped"]) == n and sum(doc["vertices_origamisym:clamped"]) == row["clamped"]
+    assert doc["vertices_origamisym:ij"][0] == [-1, -1] and doc["file_origamisym:model"]["alpha_s"] == -3.0
+    assert json.loads((out / "table.json").read_text())["levels"][0]["vertices"] == n
+
+
+def test_cli_relax_errors_are_one_line(tmp_path, capsys):
+    from origami_sym.cli import main
+
+    assert main(["relax", "miura()", "--scene", "bend", "--levels", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and "level K" in err
+    assert main(["relax", "miura()", "--scene", str(_scene(tmp_path, "[[clamp]]\nside = 'nowhere'\n"))]) == 2
+    assert "unknown side 'nowhere'" in capsys.readouterr().err

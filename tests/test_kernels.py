@@ -224,3 +224,14 @@ def test_generated_kernels_are_up_to_date_and_deterministic():
     on_disk = (root / "generated" / kernels_codegen.FILENAME).read_bytes()
     assert digest == hashlib.sha256(on_disk).hexdigest()
     assert b"DO NOT EDIT" in on_disk.split(b"\n")[0] and b"input-hash: sha256:" in on_disk
+
+
+def test_first_order_kernels_agree_with_the_second_order_ones(setup):
+    """System.gradient (panel_grad / hinge_grad, their own CSE) = the gradient of System.derivatives."""
+    design, pattern, mech = setup
+    y = mechanism_deformation(pattern, mech.state(0.1)) + 0.002 * np.random.default_rng(9).normal(size=pattern.shape + (3,))
+    system = System(pattern, BarHingeModel(alpha_f=0.5))
+    E, g, _, scale = system.derivatives(y)
+    E1, g1 = system.gradient(y)
+    assert abs(E1 - sum(E)) <= 1e-13 * abs(E1)
+    assert np.max(np.abs(g1 - g)) <= 1e-13 * np.max(scale)

@@ -76,11 +76,22 @@ def panel(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
     Y = np.asarray(Y, dtype=float)
     if check:
         panel_corners_check(Y)
+    return module().panel(Y.reshape(len(Y), 12), _params(inv_lengths, ws, wb, Hs, Hb))
+
+
+def _params(inv_lengths, ws, wb, Hs, Hb):
     Hs, Hb = np.asarray(Hs, dtype=float), np.asarray(Hb, dtype=float)
     iu4 = np.triu_indices(4)
     params = [inv_lengths[:, k] for k in range(4)] + [ws, wb] + [Hs[i, j] for i, j in zip(*iu4)]
-    params += [Hb[..., 0, 0], Hb[..., 0, 1], Hb[..., 1, 1]]
-    return module().panel(Y.reshape(len(Y), 12), params)
+    return params + [Hb[..., 0, 0], Hb[..., 0, 1], Hb[..., 1, 1]]
+
+
+def panel_grad(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
+    """Energy, stretching part and gradient of n panels (arguments as :func:`panel`)."""
+    Y = np.asarray(Y, dtype=float)
+    if check:
+        panel_corners_check(Y)
+    return module().panel_grad(Y.reshape(len(Y), 12), _params(inv_lengths, ws, wb, Hs, Hb))
 
 
 def hinge_check(Y):
@@ -101,4 +112,13 @@ def hinge(Y, check=True):
     return module().hinge(Y.reshape(len(Y), 15))
 
 
-__all__ = ["ANGLE_MARGIN", "DEGENERATE", "hinge", "hinge_check", "module", "panel", "panel_corners_check"]
+def hinge_grad(Y, check=True):
+    """Angle (n,) and gradient (n, 15) of n hinges Y (n, 5, 3)."""
+    Y = np.asarray(Y, dtype=float)
+    if check:
+        hinge_check(Y)
+    return module().hinge_grad(Y.reshape(len(Y), 15))
+
+
+__all__ = ["ANGLE_MARGIN", "DEGENERATE", "hinge", "hinge_check", "hinge_grad", "module", "panel", "panel_corners_check",
+           "panel_grad"]

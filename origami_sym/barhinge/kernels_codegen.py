@@ -114,6 +114,18 @@ def panel_mp(Y, params, dps=50):
     return out[:, 0], out[:, 1], out[:, 2:14], out[:, 14:]
 
 
+def panel_grad(Y, params):
+    """Panel energy (n,), its stretching part (n,), gradient (n, 12) (no Hessian)."""
+    out = _run64(_k_panel_grad, 14, Y, tuple(params))
+    return out[:, 0], out[:, 1], out[:, 2:14]
+
+
+def hinge_grad(Y):
+    """Hinge angle (n,), gradient (n, 15) (no Hessian)."""
+    out = _run64(_k_hinge_grad, 16, Y, ())
+    return out[:, 0], out[:, 1:16]
+
+
 def hinge(Y):
     """Hinge angle (n,), gradient (n, 15), Hessian upper triangle (n, 120) for Y (n, 15) = o, e, p, q, s."""
     out = _run64(_k_hinge, 136, Y, ())
@@ -162,6 +174,11 @@ def generate_source() -> str:
     L += _kernel_lines("_k_panel", Yp, Pp, outp, "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient, O[14:92] Hessian upper")
     L += ["", ""]
     L += _kernel_lines("_k_hinge", Yh, (), outh, "hinge: O[0] angle, O[1:16] gradient, O[16:136] Hessian upper")
+    L += ["", ""]
+    # first-order kernels (own CSE): for line searches and gradient-only methods (L-BFGS)
+    L += _kernel_lines("_k_panel_grad", Yp, Pp, outp[:14], "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient")
+    L += ["", ""]
+    L += _kernel_lines("_k_hinge_grad", Yh, (), outh[:16], "hinge: O[0] angle, O[1:16] gradient")
     L += ["", ""]
     L += RUNTIME.strip("\n").split("\n")
     return "\n".join(L) + "\n"

@@ -175,6 +175,21 @@ class System:
         angle = kernels.hinge_check(y.reshape(-1, 3)[self.hinge_vertices])
         return E_str, E_bend, self._fold_coefficients(angle)[-1]
 
+    def gradient(self, y):
+        """Total energy and full gradient (3 n_vertices,) from the first-order kernels (no Hessian)."""
+        y = np.asarray(y, dtype=float)
+        E, _, gp = kernels.panel_grad(self._panel_args(y), self.inv_lengths, self.ws, self.wb, self.Hs, self.Hb)
+        angle, ga = kernels.hinge_grad(y.reshape(-1, 3)[self.hinge_vertices])
+        _, _, hb, hg, E_fold = self._fold_coefficients(angle)
+        c1 = np.zeros(len(angle))
+        for ids, h in ((self.fold_beta, hb), (self.fold_gamma, hg)):
+            m = ids >= 0
+            c1[ids[m]] += self.fold_weight[m] * h[m]
+        pd, hd = self._gdofs
+        n = 3 * self.n_vertices
+        grad = np.bincount(pd.ravel(), gp.ravel(), n) + np.bincount(hd.ravel(), (c1[:, None] * ga).ravel(), n)
+        return float(np.sum(E)) + E_fold, grad
+
     def derivatives(self, y):
         """Energies (E_str, E_bend, E_fold), the full gradient (3 n_vertices,), the CSR Hessian over
         the free dofs, and the per-dof sum of |element gradient| (the round-off scale of the gradient)."""

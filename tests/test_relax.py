@@ -208,3 +208,25 @@ def test_cli_relax_errors_are_one_line(tmp_path, capsys):
     assert err.startswith("error: ") and err.count("\n") == 1 and "level K" in err
     assert main(["relax", "miura()", "--scene", str(_scene(tmp_path, "[[clamp]]\nside = 'nowhere'\n"))]) == 2
     assert "unknown side 'nowhere'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("convention", ["both", "each"])
+def test_assembled_hessian_is_the_derivative_of_the_assembled_gradient(paper_miura, convention):
+    """With a coupled fold Hessian (Hf_12 != 0: the beta-gamma cross blocks) the CSR Hessian equals
+    central differences (step 1e-6, float64: agreement to ~1e-9 relative) of the gradient."""
+    from origami_sym.barhinge.energy import quadratic
+
+    pattern = pattern_for(paper_miura, 0.25, 4, 4)
+    x = pattern.reference()
+    y = x + 0.01 * np.random.default_rng(1).normal(size=x.shape)
+    model = BarHingeModel(phi_fold=quadratic(np.array([[1.0, 0.3], [0.3, 0.7]])))
+    system = System(pattern, model, fold_convention=convention)
+    assert len(system._cross) > 0
+    _, _, Hm, _ = system.derivatives(y)
+    for c in (5, 40, 100, 200):
+        k, h = system.free[c], 1e-6
+        yp, ym = y.reshape(-1).copy(), y.reshape(-1).copy()
+        yp[k] += h
+        ym[k] -= h
+        col = (system.gradient(yp.reshape(y.shape))[1] - system.gradient(ym.reshape(y.shape))[1]) / (2 * h)
+        assert np.max(np.abs(Hm[:, c].toarray().ravel() - col[system.free])) <= 1e-8 * np.max(np.abs(col))

@@ -133,14 +133,21 @@ class System:
             I, J = np.meshgrid(np.arange(15), np.arange(15), indexing="ij")
             I, J = I.ravel(), J.ravel()
             blocks.append((np.concatenate([b[:, I], g[:, J]], 1), np.concatenate([g[:, J], b[:, I]], 1)))
-        keys, self._keep = [], []
+        # source of every kept entry in the concatenated element values [panel upper (n, 78),
+        # hinge upper (n, 120), cross blocks (n, 450)], so that an assembly is one gather + bincount
+        cols = [_upper_pairs(12)[2], _upper_pairs(15)[2], np.arange(450)]
+        widths = [78, 120, 450]
+        keys, src, offset = [], [], 0
         nf = self.n_free
-        for R, C in blocks:
+        for (R, C), col, w in zip(blocks, cols, widths):
             fr, fc = fmap[R.ravel()], fmap[C.ravel()]
             keep = (fr >= 0) & (fc >= 0)
-            self._keep.append(keep)
             keys.append(fr[keep] * nf + fc[keep])
+            n_el = R.shape[0]
+            src.append((offset + np.arange(n_el)[:, None] * w + col[None, :]).ravel()[keep])
+            offset += n_el * w
         uniq, inverse = np.unique(np.concatenate(keys), return_inverse=True)
+        self._src = np.concatenate(src)
         self._slot = inverse
         self._indices = (uniq % nf).astype(np.int32)
         self._indptr = np.searchsorted(uniq, np.arange(nf + 1) * nf).astype(np.int64)
@@ -211,13 +218,13 @@ class System:
         n = 3 * self.n_vertices
         grad = np.bincount(pd.ravel(), gp.ravel(), n) + np.bincount(hd.ravel(), gh.ravel(), n)
         scale = np.bincount(pd.ravel(), np.abs(gp).ravel(), n) + np.bincount(hd.ravel(), np.abs(gh).ravel(), n)
-        values = [hp[:, _upper_pairs(12)[2]].ravel()[self._keep[0]], hh[:, _upper_pairs(15)[2]].ravel()[self._keep[1]]]
+        values = [hp.ravel(), hh.ravel()]
         if len(self._cross):
             v = self._cross
             w = self.fold_weight[v] * self.Hf[0, 1]
             blk = w[:, None, None] * ga[self.fold_beta[v]][:, :, None] * ga[self.fold_gamma[v]][:, None, :]
-            values.append(np.concatenate([blk.reshape(len(v), -1)] * 2, 1).ravel()[self._keep[2]])
-        data = np.bincount(self._slot, np.concatenate(values), self.nnz)
+            values.append(np.concatenate([blk.reshape(len(v), -1)] * 2, 1).ravel())
+        data = np.bincount(self._slot, np.concatenate(values)[self._src], self.nnz)
         H = sps.csr_matrix((data, self._indices, self._indptr), shape=(self.n_free, self.n_free))
         E_bend = float(np.sum(E) - np.sum(Es))
         return (float(np.sum(Es)), E_bend, E_fold), grad, H, scale

@@ -47,7 +47,9 @@ def test_energy_decreases_and_clamped_vertices_stay(small, paper_miura):
     system = System(pattern, BarHingeModel(), clamped=clamped)
     y, rep = newton(system, y0)
     pis = [h["Pi"] for h in rep.history]
-    assert all(b <= a for a, b in zip(pis, pis[1:]))
+    # strictly lower except for steps in the round-off regime (Pi may move by 1e3 eps |Pi| there)
+    assert all(b <= a + 1e3 * np.finfo(float).eps * abs(a) for a, b in zip(pis, pis[1:]))
+    assert all(b <= a for a, b, h in zip(pis, pis[1:], rep.history) if not h.get("roundoff_step"))
     assert rep.converged
     assert np.array_equal(y[clamped], y0[clamped])
     assert max(h["shift"] for h in rep.history) > 0  # the indefinite start needed the shift

@@ -15,6 +15,9 @@ the free dofs; the clamped dofs keep their values.
   the starting point of this solve), floor = 64 eps |s_free|_2 with s the per-dof sum of the
   magnitudes of all element gradient contributions (the size of the gradient's own round-off),
   or Pi stagnating at round-off (|dPi| <= 64 eps |Pi|) once the gradient is within 1e3 x floor.
+* Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
+  decide; the full step is then accepted if it lowers |g| and raises Pi by at most that
+  round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import scipy.sparse.linalg as spla
 from origami_sym.errors import BarHingeError
 
 EPS = np.finfo(float).eps
+ROUNDOFF = 1e3 * EPS  # relative size of the round-off of Pi (a sum of many element energies)
 SOLVER = "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)"
 
 
@@ -122,6 +126,21 @@ def newton(system, y0, forces=None, options=None, callback=None):
         dx, mu = _direction(H, g, mu / 10)
         slope = float(g @ dx)
         t, accepted = 1.0, False
+        if -slope <= ROUNDOFF * abs(pi):
+            # the predicted decrease is below the energy's round-off: Armijo cannot tell, so the
+            # full step is taken when it lowers the gradient norm without raising Pi beyond round-off
+            trial = y.copy()
+            trial[free] += dx
+            pi_t, _ = prob.potential(trial)
+            if np.isfinite(pi_t) and pi_t <= pi + ROUNDOFF * abs(pi):
+                g_t = system.gradient(trial.reshape(system.x.shape))[1][free] - (0.0 if prob.f is None else prob.f[free])
+                if np.linalg.norm(g_t) < gn:
+                    history[-1]["step"] = 1.0
+                    history[-1]["roundoff_step"] = True
+                    y, pi = trial, pi_t
+                    continue
+            converged, reason = gn <= 1e3 * floor, "round-off stagnation"
+            break
         for _ in range(opt.max_backtracks):
             trial = y.copy()
             trial[free] += t * dx

@@ -113,6 +113,8 @@ def _plot_recovery(out, result):
 
 
 def _plot_shape(out, result, r):
+    """Relaxed sheet (red: clamped vertices) and, for loaded scenes, the Gauss curvature of the
+    cell-averaged surface (blue < 0 < red, symmetric colour limits)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -120,18 +122,25 @@ def _plot_shape(out, result, r):
 
     a = r["arrays"]
     y = a["relaxed"]
-    fig = plt.figure(figsize=(6, 5))
-    ax = fig.add_subplot(projection="3d")
+    surf = a.get("surface")
+    fig = plt.figure(figsize=(11 if surf is not None else 6, 5))
+    ax = fig.add_subplot(1, 2 if surf is not None else 1, 1, projection="3d")
     step = max(1, y.shape[0] // 64)
-    ax.plot_surface(y[::step, ::step, 0], y[::step, ::step, 1], y[::step, ::step, 2], cmap="viridis",
-                    linewidth=0, antialiased=False)
+    ax.plot_surface(y[::step, ::step, 0], y[::step, ::step, 1], y[::step, ::step, 2], color="0.8",
+                    edgecolor="0.4", linewidth=0.2, shade=True)
     cl = a["clamped"]
     ax.scatter(*y[cl][::max(1, int(cl.sum()) // 400)].T, s=2, c="r")
-    ax.set_title(f"{result['design']} {result['scene']}: relaxed, l = 2^-{r['level']}\n(red: clamped)", fontsize=9)
-    try:
-        ax.set_box_aspect((np.ptp(y[..., 0]), np.ptp(y[..., 1]), max(np.ptp(y[..., 2]), 1e-3)))
-    except AttributeError:
-        pass
+    ax.set_title(f"{result['design']} {result['scene']}: relaxed, l = 2^-{r['level']} (red: clamped)", fontsize=9)
+    ax.set_box_aspect((np.ptp(y[..., 0]), np.ptp(y[..., 1]), max(np.ptp(y[..., 2]), 1e-3)))
+    if surf is not None:
+        K = surf["K"]
+        lim = float(np.max(np.abs(K))) or 1.0
+        ax2 = fig.add_subplot(1, 2, 2)
+        im = ax2.imshow(K.T, origin="lower", cmap="coolwarm", vmin=-lim, vmax=lim)
+        ax2.set_xlabel("cell m (along u0)")
+        ax2.set_ylabel("cell n (along v0)")
+        ax2.set_title(f"Gauss curvature of the cell-averaged surface (median {np.median(K):.2e})", fontsize=9)
+        fig.colorbar(im, ax=ax2, shrink=0.8)
     fig.tight_layout()
     _savefig(fig, out / f"relaxed_{r['level']}.png")
     plt.close(fig)

@@ -122,9 +122,12 @@ def cmd_generate(args) -> int:
             else:
                 path = generator.write(module, directory)
                 print(f"wrote {path} ({len(module.source.encode())} bytes, {len(spec.quantities)} quantities)")
-        if not args.designs:  # the bar-and-hinge element kernels ride along with the bundled modules
-            from origami_sym.barhinge import kernels_codegen
+        from origami_sym.barhinge import kernels_codegen
 
+        # the bar-and-hinge element kernels ride along with the bundled modules: always in the
+        # repository's generated/, elsewhere only where a copy exists
+        if not args.designs and (directory.resolve() == default_output_dir().resolve()
+                                 or (directory / kernels_codegen.FILENAME).exists()):
             if args.check:
                 d = kernels_codegen.diff(directory)
                 stale += bool(d)

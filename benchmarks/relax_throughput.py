@@ -85,10 +85,13 @@ def solve(level, lbfgs_cap):
     x_full = y0.reshape(-1).copy()
     evals = {"n": 0}
 
+    last = {}
+
     def fun(z):
         x_full[free] = z
         E, g = system.gradient(x_full.reshape(system.x.shape))
         evals["n"] += 1
+        last.update(z=z.copy(), E=E, g=g[free])
         return E, g[free]
 
     class Stop(Exception):
@@ -98,7 +101,8 @@ def solve(level, lbfgs_cap):
     state = {"gn": np.inf, "E": np.inf}
 
     def cb(xk):
-        E, g = fun(xk)
+        # the accepted iterate is the last evaluated point: reuse it (no extra evaluation)
+        E, g = (last["E"], last["g"]) if "z" in last and np.array_equal(xk, last["z"]) else fun(xk)
         state["gn"], state["E"] = float(np.linalg.norm(g)), E
         if (target is not None and state["gn"] <= target * 1.0000001) or time.perf_counter() - t > lbfgs_cap:
             raise Stop

@@ -232,3 +232,22 @@ def test_assembled_hessian_is_the_derivative_of_the_assembled_gradient(paper_miu
         ym[k] -= h
         col = (system.gradient(yp.reshape(y.shape))[1] - system.gradient(ym.reshape(y.shape))[1]) / (2 * h)
         assert np.max(np.abs(Hm[:, c].toarray().ravel() - col[system.free])) <= 1e-8 * np.max(np.abs(col))
+
+
+def test_pardiso_option_agrees_with_superlu_or_names_the_missing_extra(small):
+    from origami_sym.errors import BarHingeError
+    from origami_sym.relax.newton import NewtonOptions
+
+    pattern, x, y, clamped = small
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    y1, rep1 = newton(system, y)
+    try:
+        opt = NewtonOptions(solver="pardiso")
+    except BarHingeError as exc:  # pypardiso not installed: the message names the extra
+        assert "origami-sym[pardiso]" in str(exc)
+        return
+    y2, rep2 = newton(system, y, options=opt)
+    assert rep2.converged and "PARDISO" in rep2.solver and "SuperLU" in rep1.solver
+    np.testing.assert_allclose(y2, y1, atol=1e-10)
+    with pytest.raises(BarHingeError, match="unknown linear solver"):
+        NewtonOptions(solver="magic")

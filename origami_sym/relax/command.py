@@ -29,6 +29,8 @@ def add_relax_parser(subparsers):
     p.add_argument("--alpha-f", type=float, default=1.0, help="fold exponent, > 0")
     p.add_argument("--bending-hessian", default=None, metavar="H11,H12,H22")
     p.add_argument("--gtol", type=float, default=1e-10, help="gradient tolerance relative to the initial gradient")
+    p.add_argument("--solver", choices=("superlu", "pardiso"), default="superlu",
+                   help="sparse direct solver of the Newton steps (pardiso: optional extra origami-sym[pardiso])")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="write reference_<K>.fold, initial_<K>.fold, relaxed_<K>.fold, table.md, table.json, plots")
@@ -46,7 +48,7 @@ def cmd_relax(args):
     result = run_relax(args.design, scene=args.scene, mode=args.mode, levels=args.levels, angle=args.angle,
                        alpha_s=args.alpha_s, alpha_f=args.alpha_f, bending_hessian=hess,
                        fold_convention=args.fold_convention, cells=args.cells, load_steps=args.load_steps,
-                       gtol=args.gtol, out=args.out)
+                       gtol=args.gtol, solver=args.solver, out=args.out)
     if args.json:
         for r in result["levels"]:
             r.pop("history", None)

@@ -31,9 +31,11 @@ import scipy.sparse.linalg as spla
 
 from origami_sym.errors import BarHingeError
 
+SOLVERS = {"superlu": "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)",
+           "pardiso": "pypardiso (Intel MKL PARDISO; optional extra origami-sym[pardiso])"}
 EPS = np.finfo(float).eps
 ROUNDOFF = 1e3 * EPS  # relative size of the round-off of Pi (a sum of many element energies)
-SOLVER = "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)"
+SOLVER = SOLVERS["superlu"]
 
 
 @dataclass
@@ -42,6 +44,17 @@ class NewtonOptions:
     max_iter: int = 60
     armijo: float = 1e-4
     max_backtracks: int = 40
+    solver: str = "superlu"  # or "pardiso" (pypardiso, optional)
+
+    def __post_init__(self):
+        if self.solver not in SOLVERS:
+            raise BarHingeError(f"unknown linear solver {self.solver!r}; choose one of {', '.join(SOLVERS)}")
+        if self.solver == "pardiso":
+            try:
+                import pypardiso  # noqa: F401
+            except ImportError as exc:
+                raise BarHingeError("solver 'pardiso' needs the optional package pypardiso: "
+                                    "pip install 'origami-sym[pardiso]'") from exc
 
 
 @dataclass
@@ -74,7 +87,14 @@ class _Problem:
         return sum(E) - work, E
 
 
-def _direction(H, g, mu_start):
+def _solve_pardiso(A, g):
+    import pypardiso
+
+    solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite (Bunch-Kaufman pivoting)
+    return -solver.solve(sps.triu(A, format="csr"), g)
+
+
+def _direction(H, g, mu_start, solver="superlu"):
     diag = np.abs(H.diagonal())
     dscale = float(np.mean(diag)) if diag.size else 1.0
     mu = mu_start
@@ -82,12 +102,15 @@ def _direction(H, g, mu_start):
     Hc = H.tocsc()
     for _ in range(40):
         try:
-            lu = spla.splu(Hc + mu * eye if mu else Hc, permc_spec="MMD_AT_PLUS_A")
-            dx = -lu.solve(g)
+            A = Hc + mu * eye if mu else Hc
+            if solver == "pardiso":
+                dx = _solve_pardiso(A, g)
+            else:
+                dx = -spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(g)
             gd = float(g @ dx)
             if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
                 return dx, mu
-        except RuntimeError:  # exactly singular factor
+        except (RuntimeError, ValueError):  # exactly singular factor (SuperLU) / PARDISO error
             pass
         mu = max(10 * mu, 1e-8 * dscale)
     raise BarHingeError("Newton: no descent direction even with a large shift (the Hessian is not finite?)")
@@ -123,7 +146,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         if it == opt.max_iter:
             break
-        dx, mu = _direction(H, g, mu / 10)
+        dx, mu = _direction(H, g, mu / 10, opt.solver)
         slope = float(g @ dx)
         t, accepted = 1.0, False
         if -slope <= ROUNDOFF * abs(pi):
@@ -166,7 +189,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
     work = 0.0 if prob.f is None else float(prob.f @ (y - prob.y0))
     report = NewtonReport(converged, history[-1]["iteration"], gn, g_ref, floor, tuple(E), work, history,
-                          seconds=time.perf_counter() - t0, reason=reason)
+                          solver=SOLVERS[opt.solver], seconds=time.perf_counter() - t0, reason=reason)
     return y.reshape(system.x.shape), report
 
 

@@ -19,7 +19,7 @@ import tempfile
 import numpy as np
 
 from origami_sym.errors import SceneError
-from origami_sym.relax.newton import SOLVER, NewtonOptions
+from origami_sym.relax.newton import SOLVERS, NewtonOptions
 
 SCENES = ("recovery", "bend", "twist")
 MODES = ("bend", "twist", "mixed")
@@ -112,12 +112,13 @@ def _loaded_level(design, plan, level, model, cells, fold_convention, options, k
 
 def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alpha_s=-3.0, alpha_f=1.0,
               bending_hessian=None, fold_convention="both", cells=None, load_steps=None, gtol=1e-10,
-              max_iter=60, out=None, keep=False):
+              max_iter=60, solver="superlu", out=None, keep=False):
     """Relax ``design`` (DESIGN text or a Design) in ``scene`` for l = 2^-K, K in ``levels``.
 
     ``bending_hessian``: (H11, H12, H22) for all panels (default identity); ``fold_convention``:
     "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.relax.assembly`);
     ``out``: directory for reference/initial/relaxed FOLD files, table.md, table.json, plots.
+    ``solver``: "superlu" (SciPy, default) or "pardiso" (optional pypardiso).
     ``keep=True`` keeps the vertex arrays under ``levels[k]["arrays"]`` (not JSON)."""
     from origami_sym.relax.assembly import CONVENTIONS
     from origami_sym.relax.scene import bend, load_scene_file, twist
@@ -149,12 +150,12 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     out = _prepare_out(out)
     d = _design(design)
     model = _model(alpha_s, alpha_f, bending_hessian)
-    options = NewtonOptions(gtol=gtol, max_iter=max_iter)
+    options = NewtonOptions(gtol=gtol, max_iter=max_iter, solver=solver)
     model_info = {"alpha_s": model.alpha_s, "alpha_b": model.alpha_b, "alpha_f": model.alpha_f,
                   "stretching_hessian": model.phi_str.H.tolist(), "bending_hessians": model.bending_hessians.tolist(),
                   "fold_hessian": model.phi_fold.H.tolist(), "fold_convention": fold_convention}
     result = {"design": d.label if hasattr(d, "label") else str(design), "scene": scene_name, "model": model_info,
-              "solver": SOLVER}
+              "solver": SOLVERS[solver]}
     keep_arrays = keep or out is not None
     if scene_name == "recovery":
         from origami_sym.relax.recovery_scene import recovery_study

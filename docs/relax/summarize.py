@@ -18,9 +18,25 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 
 def _load(folder):
+    """Results per study; a folder <study>_l<K> (a level run on its own) joins <study>'s levels."""
     out = {}
     for p in sorted((HERE / folder).glob("*/table.json")):
-        out[p.parent.name] = json.loads(p.read_text())
+        name, r = p.parent.name, json.loads(p.read_text())
+        base, _, tail = name.rpartition("_l")
+        if base and tail.isdigit() and base in out:
+            out[base]["levels"] = sorted(out[base]["levels"] + r["levels"], key=lambda row: row["level"])
+            out[base]["orders"] = {}  # refitted below over all levels
+            continue
+        out[name] = r
+    for r in out.values():
+        if not r.get("orders") and len(r["levels"]) > 1 and "relaxation_gain" in r["levels"][0]:
+            ells = np.log([row["ell"] for row in r["levels"]])
+            for key, get in (("relaxation_gain", lambda row: row["relaxation_gain"]),
+                             ("relaxed.max_strain", lambda row: row["relaxed"]["max_strain"]),
+                             ("relaxed.max_psi", lambda row: row["relaxed"]["max_psi"]),
+                             ("relaxed.max_dist", lambda row: row["relaxed"]["max_dist"]),
+                             ("E_final.str", lambda row: row["E_final"]["str"])):
+                r["orders"][key] = float(np.polyfit(ells, np.log([get(row) for row in r["levels"]]), 1)[0])
     return out
 
 

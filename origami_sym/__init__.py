@@ -27,7 +27,7 @@ from origami_sym.version import __version__
 
 _API = ("Interval", "KINDS", "VerifyReport", "bending_hessians", "closed_form", "design", "design_summary",
         "eggbox", "estimate_recovery_memory", "evaluate", "generate", "interval", "miura", "quantity_names",
-        "recovery", "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
+        "recovery", "relax", "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
         "write_soft_mode")
 
 

@@ -65,3 +65,8 @@ class OutputError(OrigamiSymError, ValueError):
 class OptionError(OrigamiSymError, ValueError):
     """An option value out of its range (non-finite, too large, too few levels ...); the message
     names the option as the user wrote it."""
+
+
+class SceneError(BarHingeError):
+    """A bad relaxation scene (boundary conditions, loads, scene file); the message names the key,
+    side or value that is wrong."""

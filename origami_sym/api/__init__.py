@@ -447,7 +447,29 @@ def check_generated(directory=None, designs: Sequence = (), quantities=None, nam
             progress(module)
         return module
 
-    return check_directory(directory, regenerate, compare_sympy_version)
+    return check_directory(directory, regenerate, compare_sympy_version, extra_generated(directory))
+
+
+def extra_generated(directory=None) -> list:
+    """The generated files that are not per-design modules (bar-and-hinge element kernels, ...)
+    that belong in ``directory``: always in the checkout's generated/, elsewhere only where a copy
+    already is. Each is a :class:`~origami_sym.codegen.spec.GeneratedFile`."""
+    from origami_sym.barhinge import kernels_codegen
+
+    directory = Path(directory) if directory is not None else default_generated_dir()
+    makers = [(kernels_codegen.FILENAME, kernels_codegen.generated_file)]
+    here = directory.resolve() == default_generated_dir().resolve()
+    return [make() for name, make in makers if here or (directory / name).exists()]
+
+
+def relax(design: Any, scene: str = "recovery", bending_hessian: Any = None, **options: Any) -> dict:
+    """Equilibria of the bar-and-hinge model (Sec. 2.2, eq:TotalBarHingeEnergy): clamp, load and
+    relax ``design`` (DESIGN text, a Design or a FOLD file) in ``scene`` (``recovery``, ``bend``,
+    ``twist`` or a TOML scene file) for l = 2^-K, K in ``levels``; the same object
+    ``origami-sym relax --json`` prints. Options: see :func:`origami_sym.relax.run.run_relax`."""
+    from origami_sym.relax.run import run_relax
+
+    return run_relax(design, scene=scene, bending_hessian=bending_hessian, **options)
 
 
 from origami_sym.api.modes import (  # noqa: E402  (the second half of the front door)
@@ -464,7 +486,7 @@ from origami_sym.api.modes import (  # noqa: E402  (the second half of the front
 
 __all__ = ["KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyReport", "bending_hessians",
            "check_generated", "check_module_name", "check_output_dir", "check_quantity_names", "closed_form",
-           "default_generated_dir", "design", "design_summary", "eggbox", "estimate_recovery_memory", "evaluate",
-           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery",
+           "default_generated_dir", "design", "design_summary", "extra_generated", "eggbox", "estimate_recovery_memory", "evaluate",
+           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery", "relax",
            "recovery_options", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report", "theta_values", "vectors", "verify",
            "write_generated", "write_soft_mode"]

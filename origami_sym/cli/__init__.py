@@ -1,4 +1,4 @@
-"""The ``origami-sym`` command: run, eval, interval, show, verify, generate, soft-mode, recovery.
+"""The ``origami-sym`` command: run, eval, interval, show, verify, generate, soft-mode, recovery, relax.
 
 One module per command (argument parsing and printing only, over :mod:`origami_sym.api`).
 :func:`main` is the console script and ``python -m origami_sym``; it is the one place that
@@ -14,9 +14,9 @@ import sys
 
 from origami_sym.cli import common
 from origami_sym.cli import eval as eval_command
-from origami_sym.cli import generate, interval, recovery, run, show, soft_mode, verify
+from origami_sym.cli import generate, interval, recovery, relax, run, show, soft_mode, verify
 
-COMMANDS = (run, eval_command, interval, verify, soft_mode, generate, recovery, show)
+COMMANDS = (run, eval_command, interval, verify, soft_mode, generate, recovery, relax, show)
 _MAX_MESSAGE = 600  # a message is one readable line, not an expression dump
 
 

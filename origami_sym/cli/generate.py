@@ -77,6 +77,13 @@ def _write(args):
                        "quantities": list(module.spec.quantities)})
         if not args.json:
             print(f"wrote {path} ({len(module.source.encode())} bytes, {len(module.spec.quantities)} quantities)")
+    if not args.designs:  # the other generated files ride along with the bundled modules
+        for extra in api.extra_generated(directory):
+            path = api.write_generated(extra, directory)
+            report.append({"module": pathlib.Path(extra.filename).stem, "path": str(path),
+                           "bytes": len(extra.source.encode())})
+            if not args.json:
+                print(f"wrote {path} ({len(extra.source.encode())} bytes)")
     if args.json:
         print_json({"written": report})
     return 0

@@ -30,11 +30,11 @@ class CheckResult:
         return self.status == "ok"
 
 
-def _entries(directory):
+def _entries(directory, extra_names=()):
     """(header-derived specs by slug, results for entries that are not generated modules)."""
     specs, problems = {}, []
     for path in sorted(directory.iterdir()):
-        if path.name in IGNORED:
+        if path.name in IGNORED or path.name in extra_names:
             continue
         if not (path.is_file() and path.suffix == ".py"):
             problems.append(CheckResult(path, "unexpected"))
@@ -47,17 +47,21 @@ def _entries(directory):
     return specs, problems
 
 
-def check_directory(directory, regenerate, compare_sympy_version=False) -> list:
+def check_directory(directory, regenerate, compare_sympy_version=False, extra=()) -> list:
     """Results for every entry of ``directory`` and every bundled module.
 
     ``regenerate(spec)`` returns the :class:`~origami_sym.codegen.spec.GeneratedModule`
     (injected so that this module needs no SymPy and tests can count regenerations).
     The SymPy version recorded in a header is compared only with ``compare_sympy_version``.
+    ``extra``: other generated files (:class:`~origami_sym.codegen.spec.GeneratedFile`), compared
+    byte for byte.
     """
     directory = pathlib.Path(directory)
     if not directory.is_dir():
         raise FileNotFoundError(f"no generated/ directory to compare with at {directory}")
-    specs, results = _entries(directory)
+    extra = list(extra)
+    specs, results = _entries(directory, {f.filename for f in extra})
+    results += [check_module(f, directory, compare_sympy_version) for f in extra]
     for spec in bundled_specs():
         specs.setdefault(spec.slug, spec)
     for slug in sorted(specs):
@@ -66,7 +70,7 @@ def check_directory(directory, regenerate, compare_sympy_version=False) -> list:
 
 
 def check_module(module, directory, compare_sympy_version=False) -> CheckResult:
-    """One regenerated module against its file in ``directory``."""
+    """One regenerated module (or GeneratedFile) against its file in ``directory``."""
     from origami_sym.codegen.files import diff
 
     directory = pathlib.Path(directory)

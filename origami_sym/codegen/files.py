@@ -15,7 +15,7 @@ def write(module, directory) -> pathlib.Path:
     directory = pathlib.Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / module.filename
-    fd, tmp = tempfile.mkstemp(prefix=f".{module.spec.slug}.", suffix=".tmp", dir=directory)
+    fd, tmp = tempfile.mkstemp(prefix=f".{pathlib.Path(module.filename).stem}.", suffix=".tmp", dir=directory)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(module.source)

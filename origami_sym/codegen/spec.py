@@ -54,6 +54,15 @@ class GeneratedModule:
         return f"{self.spec.slug}.py"
 
 
+@dataclass(frozen=True)
+class GeneratedFile:
+    """A generated file that is not a per-design module (element kernels, parametric kernels):
+    written and checked beside the modules, by its own generator."""
+
+    filename: str
+    source: str
+
+
 def bundled_specs(quantities=None):
     return [ModuleSpec(slug, text, tuple(quantities or DEFAULT_QUANTITIES)) for slug, (text, _) in BUNDLED.items()]
 

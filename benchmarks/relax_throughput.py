@@ -32,8 +32,8 @@ def _setup(level):
     from origami_sym.barhinge.energy import BarHingeModel
     from origami_sym.recovery.sequence import recover
     from origami_sym.designs.parse import parse_design
-    from origami_sym.relax.assembly import System
-    from origami_sym.relax.boundary import strip
+    from origami_sym.equilibrium.assembly import System
+    from origami_sym.equilibrium.boundary import strip
     from origami_sym.surface.output import compute_mode
 
     mode = compute_mode(parse_design("miura()"), "bend", n=(21, 21))
@@ -67,7 +67,7 @@ def solve(level, lbfgs_cap):
     """Newton and the L-BFGS-B baseline on one level; prints one JSON line."""
     import scipy.optimize as so
 
-    from origami_sym.relax.newton import newton
+    from origami_sym.equilibrium.newton import newton
 
     t0 = time.perf_counter()
     system, y0 = _setup(level)

@@ -11,7 +11,7 @@ The user API (``import origami_sym as osym``; :mod:`origami_sym.api`)::
     vals = osym.evaluate(d, ["nu", "K_u0"], theta)                  # dict of float64 arrays
     rep = osym.verify(d)                                            # rep.passed, rep.results
     mode = osym.soft_mode(d, kind="bend")                           # Appendix C
-    study = osym.recovery(mode, levels=[3, 4, 5])                   # Theorem 2.1
+    study = osym.recovery_study(mode, levels=[3, 4, 5])             # Theorem 2.1
     mod = osym.generate(d, quantities=["K_u0"])                     # a loaded generated module
 
 Names are resolved lazily (module ``__getattr__``), so ``import origami_sym`` and
@@ -19,7 +19,7 @@ Names are resolved lazily (module ``__getattr__``), so ``import origami_sym`` an
 layer and those below it; tests/test_layers.py enforces it, docs/architecture.md explains it)::
 
     version < errors < outputs < progress < algebra < designs < kinematics < tensors
-    < identities < codegen < surface < barhinge < recovery < relax < plate < sweep
+    < identities < codegen < surface < barhinge < recovery < equilibrium < plate < atlas
     < testing < api < scenes < cli
 """
 
@@ -27,7 +27,7 @@ from origami_sym.version import __version__
 
 _API = ("Interval", "KINDS", "VerifyReport", "bending_hessians", "closed_form", "design", "design_summary",
         "eggbox", "estimate_recovery_memory", "evaluate", "generate", "interval", "miura", "quantity_names",
-        "recovery", "relax", "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
+        "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
         "write_soft_mode")
 
 

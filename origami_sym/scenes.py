@@ -93,7 +93,7 @@ def recovery_study(levels=(3, 4, 5), say=print):
         "E_bend extrapolated / E_eff")
     ok, table = True, []
     for design in (api.miura(), api.eggbox()):
-        res = api.recovery(design, list(levels), kind="bend")
+        res = api.recovery_study(design, list(levels), kind="bend")
         rows = res["levels"]
         ratio = (2 * rows[-1]["E_bend"] - rows[-2]["E_bend"]) / res["E_eff"]
         for ansatz in res["ansatzes"]:

@@ -13,7 +13,7 @@ from origami_sym.errors import OptionError, ParseError
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ISSUE_10_API = ("design", "miura", "eggbox", "vectors", "sector_angles", "interval", "evaluate", "verify",
-                "soft_mode", "recovery", "generate")
+                "soft_mode", "recovery_study", "generate")
 
 
 def test_readme_python_api_examples_run():
@@ -85,5 +85,5 @@ def test_recovery_api_is_the_cli_json(capsys):
 
     assert main(["recovery", "eggbox()", "--levels", "3", "4", "--ansatz", "naive", "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
-    direct = json.loads(json_dumps(osym.recovery(osym.eggbox(), [3, 4], ansatz="naive")))
+    direct = json.loads(json_dumps(osym.recovery_study(osym.eggbox(), [3, 4], ansatz="naive")))
     assert printed == direct

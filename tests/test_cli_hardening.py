@@ -254,7 +254,7 @@ def test_recovery_refuses_levels_beyond_a_memory_limit_and_names_the_largest_tha
     mode = api.soft_mode(api.eggbox(), "bend", n=(21, 21))
     limit = api.estimate_recovery_memory(mode, 5)
     with pytest.raises(OptionError, match=r"--levels 6: needs about .* the largest level that fits is 5"):
-        api.recovery(mode, [3, 6], memory=limit)
+        api.recovery_study(mode, [3, 6], memory=limit)
 
 
 def test_killed_recovery_keeps_the_completed_levels(capsys, tmp_path, monkeypatch):
@@ -419,7 +419,7 @@ def test_no_module_outside_cli_imports_the_cli():
 
 def test_recovery_reports_progress_per_level_through_the_api():
     rows = []
-    result = api.recovery(api.eggbox(), [3, 4], ansatz="naive", progress=rows.append)
+    result = api.recovery_study(api.eggbox(), [3, 4], ansatz="naive", progress=rows.append)
     assert [r["level"] for r in rows] == [3, 4] and rows == result["levels"]
 
 

@@ -16,7 +16,7 @@ PACKAGE = ROOT / "origami_sym"
 
 # bottom to top; a unit may import only units at or below its own place
 LAYERS = ("version", "errors", "outputs", "progress", "algebra", "designs", "kinematics", "tensors", "identities", "codegen",
-          "surface", "barhinge", "recovery", "relax", "plate", "sweep", "testing", "api", "scenes", "cli",
+          "surface", "barhinge", "recovery", "equilibrium", "plate", "atlas", "testing", "api", "scenes", "cli",
           "__main__", "__init__")
 RANK = {name: i for i, name in enumerate(LAYERS)}
 

@@ -8,11 +8,11 @@ import pytest
 from origami_sym.barhinge.energy import BarHingeModel
 from origami_sym.barhinge.pattern import pattern_for
 from origami_sym.errors import SceneError
-from origami_sym.relax import boundary as bc
-from origami_sym.relax.assembly import System
-from origami_sym.relax.newton import newton
-from origami_sym.relax.scene import load_scene_file
-from origami_sym.relax.solve import relax
+from origami_sym.equilibrium import boundary as bc
+from origami_sym.equilibrium.assembly import System
+from origami_sym.equilibrium.newton import newton
+from origami_sym.equilibrium.scene import load_scene_file
+from origami_sym.equilibrium.solve import relax
 
 
 @pytest.fixture
@@ -169,7 +169,7 @@ def test_bad_scene_files_give_one_line_errors(tmp_path, text, message):
 
 def test_recovery_relaxation_lowers_the_constructed_energy(paper_miura):
     """Item 5: E_relaxed <= E_constructed (here at l = 2^-3 for the Miura bend mode)."""
-    from origami_sym.relax.recovery_scene import recovery_level
+    from origami_sym.equilibrium.recovery_scene import recovery_level
     from origami_sym.surface.output import compute_mode
 
     mode = compute_mode(paper_miura, "bend", n=(21, 21))
@@ -181,7 +181,7 @@ def test_recovery_relaxation_lowers_the_constructed_energy(paper_miura):
 
 
 def test_run_relax_schema_and_outputs(tmp_path):
-    from origami_sym.relax.run import run_relax
+    from origami_sym.equilibrium.run import run_relax
 
     path = _scene(tmp_path, "design = \"miura()\"\nlevels = [2]\ncells = [3, 3]\n[[clamp]]\nside = \"left\"\ncells = 1\n"
                             "[[clamp]]\nside = \"right\"\ncells = 1\n[clamp.rotate]\naxis = [0, 1, 0]\nangle = 0.04\n")
@@ -236,7 +236,7 @@ def test_assembled_hessian_is_the_derivative_of_the_assembled_gradient(paper_miu
 
 def test_pardiso_option_agrees_with_superlu_or_names_the_missing_extra(small):
     from origami_sym.errors import BarHingeError
-    from origami_sym.relax.newton import NewtonOptions
+    from origami_sym.equilibrium.newton import NewtonOptions
 
     pattern, x, y, clamped = small
     system = System(pattern, BarHingeModel(), clamped=clamped)

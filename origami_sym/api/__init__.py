@@ -466,8 +466,8 @@ def relax(design: Any, scene: str = "recovery", bending_hessian: Any = None, **o
     """Equilibria of the bar-and-hinge model (Sec. 2.2, eq:TotalBarHingeEnergy): clamp, load and
     relax ``design`` (DESIGN text, a Design or a FOLD file) in ``scene`` (``recovery``, ``bend``,
     ``twist`` or a TOML scene file) for l = 2^-K, K in ``levels``; the same object
-    ``origami-sym relax --json`` prints. Options: see :func:`origami_sym.relax.run.run_relax`."""
-    from origami_sym.relax.run import run_relax
+    ``origami-sym relax --json`` prints. Options: see :func:`origami_sym.equilibrium.run.run_relax`."""
+    from origami_sym.equilibrium.run import run_relax
 
     return run_relax(design, scene=scene, bending_hessian=bending_hessian, **options)
 
@@ -476,8 +476,8 @@ from origami_sym.api.modes import (  # noqa: E402  (the second half of the front
     KINDS,
     check_output_dir,
     estimate_recovery_memory,
-    recovery,
     recovery_options,
+    recovery_study,
     soft_mode,
     soft_mode_options,
     soft_mode_report,
@@ -487,6 +487,6 @@ from origami_sym.api.modes import (  # noqa: E402  (the second half of the front
 __all__ = ["KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyReport", "bending_hessians",
            "check_generated", "check_module_name", "check_output_dir", "check_quantity_names", "closed_form",
            "default_generated_dir", "design", "design_summary", "extra_generated", "eggbox", "estimate_recovery_memory", "evaluate",
-           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery", "relax",
+           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery_study", "relax",
            "recovery_options", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report", "theta_values", "vectors", "verify",
            "write_generated", "write_soft_mode"]

@@ -268,7 +268,7 @@ def _size(nbytes: int) -> str:
     return f"{nbytes:.3g} PB"
 
 
-def recovery(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *, kind: str = "bend",
+def recovery_study(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 6), *, kind: str = "bend",
              ansatz: str = "both", auxiliary: str = "1d", grid_n: int = 17, alpha_s: float = -3.0,
              alpha_f: float = 1.0, bending_hessian: Any = None, out: str | os.PathLike | None = None,
              fold_dir: str | os.PathLike | None = None, memory: int | None = None,
@@ -328,4 +328,4 @@ def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progre
 
 
 __all__ = ["KINDS", "MAX_GRID_POINTS", "available_memory", "check_output_dir", "estimate_recovery_memory",
-           "recovery", "recovery_options", "soft_mode", "soft_mode_options", "soft_mode_report", "write_soft_mode"]
+           "recovery_options", "recovery_study", "soft_mode", "soft_mode_options", "soft_mode_report", "write_soft_mode"]

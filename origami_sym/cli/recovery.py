@@ -59,7 +59,7 @@ def run(args) -> int:
                    alpha_f=args.alpha_f, bending_hessian=args.bending_hessian, out=args.out, fold_dir=args.fold_dir)
     levels = args.levels or [3, 4, 5, 6]
     api.recovery_options(levels, **options)  # before the design and the mode: a bad option loses no time
-    result = api.recovery(api.design(args.design), levels, kind=args.kind, progress=_progress(args), **options)
+    result = api.recovery_study(api.design(args.design), levels, kind=args.kind, progress=_progress(args), **options)
     output = result.pop("output", None)
     if args.json:
         print_json(result)

@@ -40,7 +40,7 @@ def add_parser(sub):
 
 def run(args) -> int:
     from origami_sym import api
-    from origami_sym.relax.report import markdown_table
+    from origami_sym.equilibrium.report import markdown_table
 
     result = api.relax(args.design, scene=args.scene, mode=args.mode, levels=args.levels, angle=args.angle,
                        alpha_s=args.alpha_s, alpha_f=args.alpha_f, bending_hessian=args.bending_hessian,

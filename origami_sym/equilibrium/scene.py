@@ -1,7 +1,7 @@
 """Scenes: what is clamped, moved and loaded - the built-in bend / twist scenes and TOML scene files.
 
 A :class:`ScenePlan` turns a pattern (and its initial vertices) into a list of
-:class:`~origami_sym.relax.boundary.Clamp` and a force array. Built-ins (issue 12, item 6;
+:class:`~origami_sym.equilibrium.boundary.Clamp` and a force array. Built-ins (issue 12, item 6;
 "left"/"right" are the sides normal to u0, i.e. minimal / maximal i):
 
 * ``bend(phi)``: clamp the left side (a strip one cell wide) and move the right one rigidly as the
@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from origami_sym.errors import SceneError
-from origami_sym.relax import boundary as bc
+from origami_sym.equilibrium import boundary as bc
 
 
 def _unit(v):

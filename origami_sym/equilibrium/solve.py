@@ -1,4 +1,4 @@
-"""Load stepping around :func:`~origami_sym.relax.newton.newton`, and the per-solve summary.
+"""Load stepping around :func:`~origami_sym.equilibrium.newton.newton`, and the per-solve summary.
 
 At load factor s = 1/n, 2/n, ..., 1 the clamped sets are put at their rigid motion at s
 (rotation angle s phi, translation s t, applied to their positions in the initial state) and
@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from origami_sym.errors import SceneError
-from origami_sym.relax.boundary import check_pins_rigid_motions
-from origami_sym.relax.newton import NewtonOptions, newton
+from origami_sym.equilibrium.boundary import check_pins_rigid_motions
+from origami_sym.equilibrium.newton import NewtonOptions, newton
 
 MAX_STEP_ANGLE = 0.05
 

@@ -1,7 +1,7 @@
 """``run_relax``: one call from a design and a scene to relaxed shapes, energies, tables and files.
 
-Scenes: ``"recovery"`` (the energy limit from below, :mod:`origami_sym.relax.recovery_scene`,
-with ``mode`` = bend | twist | mixed), ``"bend"`` / ``"twist"`` (:mod:`origami_sym.relax.scene`,
+Scenes: ``"recovery"`` (the energy limit from below, :mod:`origami_sym.equilibrium.recovery_scene`,
+with ``mode`` = bend | twist | mixed), ``"bend"`` / ``"twist"`` (:mod:`origami_sym.equilibrium.scene`,
 with ``angle`` in radians), or a path to a TOML scene file. Result (the ``--json`` object of
 ``origami-sym relax``): ``design``, ``scene``, ``model`` (exponents, Hessians, fold convention),
 ``solver``, ``levels`` - one entry per l = 2^-K with ``ell, level, vertices, free_dofs, clamped,
@@ -18,7 +18,7 @@ import pathlib
 import numpy as np
 
 from origami_sym.errors import SceneError
-from origami_sym.relax.newton import SOLVERS, NewtonOptions
+from origami_sym.equilibrium.newton import SOLVERS, NewtonOptions
 
 SCENES = ("recovery", "bend", "twist")
 MODES = ("bend", "twist", "mixed")
@@ -78,9 +78,9 @@ def _scene_pattern(design, ell, cells):
 
 def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep):
     from origami_sym.kinematics.numeric import NumericMechanism
-    from origami_sym.relax.assembly import System
-    from origami_sym.relax.solve import relax
-    from origami_sym.relax.surface import effective_surface
+    from origami_sym.equilibrium.assembly import System
+    from origami_sym.equilibrium.solve import relax
+    from origami_sym.equilibrium.surface import effective_surface
 
     ell = 2.0 ** -level
     pattern = _scene_pattern(design, ell, cells)
@@ -106,13 +106,13 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     """Relax ``design`` (DESIGN text or a Design) in ``scene`` for l = 2^-K, K in ``levels``.
 
     ``bending_hessian``: (H11, H12, H22) for all panels (default identity); ``fold_convention``:
-    "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.relax.assembly`);
+    "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.equilibrium.assembly`);
     ``out``: directory for reference/initial/relaxed FOLD files, table.md, table.json, plots.
     ``solver``: "superlu" (SciPy, default) or "pardiso" (optional pypardiso).
     ``keep=True`` keeps the vertex arrays under ``levels[k]["arrays"]`` (not JSON)."""
     from origami_sym.designs.hessian import parse_hessian
-    from origami_sym.relax.assembly import CONVENTIONS
-    from origami_sym.relax.scene import bend, load_scene_file, twist
+    from origami_sym.equilibrium.assembly import CONVENTIONS
+    from origami_sym.equilibrium.scene import bend, load_scene_file, twist
 
     settings = {}
     if isinstance(scene, (str, os.PathLike)) and str(scene).endswith(".toml"):
@@ -149,7 +149,7 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
               "solver": SOLVERS[solver]}
     keep_arrays = keep or out is not None
     if scene_name == "recovery":
-        from origami_sym.relax.recovery_scene import recovery_study
+        from origami_sym.equilibrium.recovery_scene import recovery_study
         from origami_sym.surface.output import compute_mode
 
         m = compute_mode(d, mode, n=(21, 21), hessians=bending_hessian)
@@ -164,7 +164,7 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
         result["levels"] = [_loaded_level(d, plan, k, model, cells, fold_convention, options, keep_arrays)
                             for k in levels]
     if out is not None:
-        from origami_sym.relax.report import write_outputs
+        from origami_sym.equilibrium.report import write_outputs
 
         write_outputs(out, result, model_info)
     if not keep:

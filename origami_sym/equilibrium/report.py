@@ -143,7 +143,7 @@ def _plot_shape(out, result, r):
 
 
 def write_outputs(out, result, model_info):
-    from origami_sym.relax.run import export_fold
+    from origami_sym.equilibrium.run import export_fold
 
     out = pathlib.Path(out)
     for r in result["levels"]:

@@ -178,7 +178,6 @@ def run(full=False, log=print):
         reps, red = sp.cse(plain)
         fc = sp.lambdify(THETA, plain, "numpy", cse=lambda e: (reps, red))
         t_c = time.perf_counter() - t0
-        n = len(plain)
         fcs = lambda t: shaped(fc(t), len(t), shape)  # noqa: E731
         out["c"] = dict(rate=rate(fcs, th_big), n=10 ** 6, err=relative_error(fcs(th_ref), ref).max(), gen=t_c,
                         note=f"{len(reps)} cse intermediates")
@@ -256,7 +255,8 @@ def markdown(rows, gen_rows, info, seconds):
             gen = "" if o["gen"] is None else f"{o['gen']:.1f}"
             L.append(f"| {slug} | {q} | {LABELS[key]} | {o['n']:.0e} | {rt} | {ratio} | {err} | {gen} | {o['note']} |")
     L += ["", "Code generation (`origami_sym.codegen.generator.generate`, same run):", "",
-          "| design | bundled module (26 quantities) | time (s) | module with K_u0, K_v0 only | time (s) | array ops per theta value |",
+          "| design | bundled module (26 quantities) | time (s) | module with K_u0, K_v0 only | time (s) "
+          "| array ops per theta value |",
           "|---|---|---|---|---|---|"]
     for slug, size, t, size_k, t_k, ops in gen_rows:
         L.append(f"| {slug} | {size / 1024:.0f} KiB | {t:.1f} | {size_k / 1024:.0f} KiB | {t_k:.1f} | "

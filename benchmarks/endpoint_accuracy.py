@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from functools import lru_cache
+from functools import cache
 
 import mpmath
 import numpy as np
@@ -64,12 +64,12 @@ DESIGNS = {
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def design(name):
     return DESIGNS[name][0]()
 
 
-@lru_cache(maxsize=None)
+@cache
 def exact_mechanism(name):
     return ExactMechanism(design(name))
 
@@ -121,12 +121,13 @@ def _inside(M, theta, refs):
     return True, None
 
 
-def exact_interval(M, dps=REF_DPS, step=mpmath.mpf("0.02")):
+def exact_interval(M, dps=REF_DPS, step="0.02"):
     """(theta-, theta+) from the exact tower: scan, bisect, then a bracketed root of the quantity
     that changes sign (a V_ijk, or Delta where the branch is lost)."""
     refs = M.reference_triple_signs()
     ends = []
     with mpmath.workdps(dps + 10):
+        step = mpmath.mpf(step)
         for direction in (-1, 1):
             a = mpmath.mpf(0)
             while _inside(M, a + direction * step, refs)[0]:
@@ -153,7 +154,7 @@ def exact_interval(M, dps=REF_DPS, step=mpmath.mpf("0.02")):
     return tuple(ends)
 
 
-@lru_cache(maxsize=None)
+@cache
 def interval(name):
     iv = DESIGNS[name][1]
     if iv is None:

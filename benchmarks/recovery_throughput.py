@@ -90,8 +90,8 @@ class _StageClock:
 
 def _instrument(clock):
     """Wrap what recover calls; returns a function undoing it."""
-    from origami_sym.recovery import sequence as recovery
     from origami_sym.barhinge.pattern import Pattern
+    from origami_sym.recovery import sequence as recovery
     from origami_sym.surface.fields1d import LineFields
 
     saved = []
@@ -128,8 +128,8 @@ def _best_of(fn, n=3):
 
 def worker(level, ansatz):
     """One level in this process; prints one JSON line."""
-    from origami_sym.recovery import sequence as recovery
     from origami_sym.designs import miura
+    from origami_sym.recovery import sequence as recovery
     from origami_sym.surface.output import compute_mode
 
     kwargs = {} if ansatz == "default" else {"ansatz": ansatz}

@@ -30,10 +30,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def _setup(level):
     from origami_sym.barhinge.energy import BarHingeModel
-    from origami_sym.recovery.sequence import recover
     from origami_sym.designs.parse import parse_design
     from origami_sym.equilibrium.assembly import System
     from origami_sym.equilibrium.boundary import strip
+    from origami_sym.recovery.sequence import recover
     from origami_sym.surface.output import compute_mode
 
     mode = compute_mode(parse_design("miura()"), "bend", n=(21, 21))
@@ -50,9 +50,10 @@ def kernel_rates(level, repeat=3):
     Y = y.reshape(-1, 3)[system.panel_vertices]
     H = y.reshape(-1, 3)[system.hinge_vertices]
     out = {}
-    for name, fn, n in (("panel kernel", lambda: kernels.panel(Y, system.inv_lengths, system.ws, system.wb, system.Hs, system.Hb, check=False), len(Y)),
+    params = (system.inv_lengths, system.ws, system.wb, system.Hs, system.Hb)
+    for name, fn, n in (("panel kernel", lambda: kernels.panel(Y, *params, check=False), len(Y)),
                         ("hinge kernel", lambda: kernels.hinge(H, check=False), len(H)),
-                        ("panel first-order kernel", lambda: kernels.panel_grad(Y, system.inv_lengths, system.ws, system.wb, system.Hs, system.Hb, check=False), len(Y)),
+                        ("panel first-order kernel", lambda: kernels.panel_grad(Y, *params, check=False), len(Y)),
                         ("assembly (System.derivatives)", lambda: system.derivatives(y), len(Y))):
         best = np.inf
         for _ in range(repeat):
@@ -141,7 +142,7 @@ def report(machine_info, rates, solves):
     L = ["# Bar-and-hinge solver throughput (`benchmarks/relax_throughput.py`)", "",
          "Machine: " + ", ".join(f"{k} {v}" for k, v in machine_info.items()) + ".",
          "The machine was shared with other jobs while this ran: times are upper bounds.", "",
-         "## Kernels and assembly (Miura, recovery state at l = 2^-%d)" % rates["level"], "",
+         f"## Kernels and assembly (Miura, recovery state at l = 2^-{rates['level']})", "",
          "| what | elements | seconds | elements/s |", "|---|---|---|---|"]
     for k, v in rates["rates"].items():
         L.append(f"| {k} | {v['elements']} | {v['seconds']:.3f} | {v['per_second']:.3g} |")

@@ -26,9 +26,9 @@
 import mpmath
 import sympy as sp
 
+from origami_sym.algebra.numbers import to_tower
 from origami_sym.algebra.tower import S
 from origami_sym.designs import eggbox, miura, vectors
-from origami_sym.algebra.numbers import to_tower
 from origami_sym.kinematics.exact import ExactMechanism, dot
 from origami_sym.kinematics.interval import mechanism_interval
 

@@ -28,7 +28,6 @@
 import os
 import time
 
-import numpy as np
 import sympy as sp
 
 T0 = time.time()
@@ -187,7 +186,7 @@ N = int(os.environ.get("FIG9_N", "25"))
 OUT = os.environ.get("FIG9_OUT") or __import__("tempfile").mkdtemp(prefix="fig9_")
 titles = {"bend": "pure bend", "mixed": "bend + twist", "twist": "pure twist"}
 results = {}
-for name, design, stem in (("Fig. 9", None, "fig9_soft_modes"), ("generic", GENERIC, "generic_soft_modes")):
+for design, stem in ((None, "fig9_soft_modes"), (GENERIC, "generic_soft_modes")):
     designs = [("Miura", miura()), ("Eggbox", eggbox())] if design is None else [("generic", design)]
     panels = []
     for label, d in designs:

@@ -63,7 +63,8 @@ print("atan2 form: sin/cos of the rotation angle, invariant under scaling the no
 # nA = -n_{i,j,1}, nB = -n_{i-1,j,1}, and the angle, bilinear in (nA, nB), is unchanged.
 
 # %%
-Ys = {k: sp.Matrix(sp.symbols(f"{k}_0:3")) for k in ("y00", "y10", "y01", "ym10", "ym11")}  # y_{i,j}, y_{i+1,j}, y_{i,j+1}, y_{i-1,j}, y_{i-1,j+1}
+# y_{i,j}, y_{i+1,j}, y_{i,j+1}, y_{i-1,j}, y_{i-1,j+1}
+Ys = {k: sp.Matrix(sp.symbols(f"{k}_0:3")) for k in ("y00", "y10", "y01", "ym10", "ym11")}
 o, e, p, q, s = Ys["y00"], Ys["y01"], Ys["y10"], Ys["ym10"], Ys["ym11"]
 nA, nB = (e - o).cross(p - o), (s - q).cross(o - q)
 n_ij = (Ys["y10"] - Ys["y00"]).cross(Ys["y01"] - Ys["y00"])  # n_{i,j,1} (unnormalized)

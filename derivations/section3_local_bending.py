@@ -32,17 +32,15 @@ import time
 import mpmath
 import sympy as sp
 
-from origami_sym.designs import eggbox, miura, vectors
-from origami_sym.identities import verify
-from origami_sym.identities import energy as EN
-from origami_sym.testing import cells as CELLS
-from origami_sym.algebra import tower_linalg as LA
 from origami_sym.algebra import numbers as NUM
+from origami_sym.algebra import tower_linalg as LA
+from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.identities import sec3_local_bending as LB
 from origami_sym.identities import sec4_moduli as M4
+from origami_sym.identities import verify
 from origami_sym.kinematics.interval import mechanism_interval
-from origami_sym.tensors import DerivationGraph
-from origami_sym.tensors import bending
+from origami_sym.tensors import DerivationGraph, bending
+from origami_sym.testing import cells as CELLS
 
 START = time.time()
 R = sp.Rational

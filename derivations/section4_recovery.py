@@ -132,10 +132,10 @@ print("w.w' = b^2 p + a^2 q - ab (u.v)' = -A c(theta) when (u.v)' = 0")
 # (omega = xi = d = 0).
 
 # %%
-from origami_sym.recovery.auxiliary import Auxiliary1D  # noqa: E402
-from origami_sym.recovery.sequence import fitted_order, recover  # noqa: E402
 from origami_sym.designs import eggbox, miura  # noqa: E402
 from origami_sym.kinematics.numeric import NumericMechanism  # noqa: E402
+from origami_sym.recovery.auxiliary import Auxiliary1D  # noqa: E402
+from origami_sym.recovery.sequence import fitted_order, recover  # noqa: E402
 from origami_sym.surface.fields1d import LineFields  # noqa: E402
 from origami_sym.surface.output import compute_mode  # noqa: E402
 

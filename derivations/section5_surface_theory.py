@@ -42,8 +42,8 @@ import time
 import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
-from origami_sym.identities import sec5_surface_generic as SG
 from origami_sym.identities import sec5_surface as S
+from origami_sym.identities import sec5_surface_generic as SG
 from origami_sym.identities import verify
 from origami_sym.identities.registry import IDENTITIES
 from origami_sym.tensors import DerivationGraph

@@ -64,7 +64,7 @@ def _summary(design, paper_lengths, to_paper=None, say=print):
 def fig9_modes(n=41, say=print):
     """The six soft modes of Fig. 9 (Fig:MiuraEggboxExample) with their checks and energies;
     (all passed, one row per mode)."""
-    say("\n== Fig. 9 soft modes (Appendix C 1D solutions; n = %d x %d grid)" % (n, n))
+    say(f"\n== Fig. 9 soft modes (Appendix C 1D solutions; n = {n} x {n} grid)")
     say("   mode              theta range         Gauss curvature range     energy (eq:MainLim)   checks")
     ok, rows = True, []
     for design in (api.miura(), api.eggbox()):
@@ -74,7 +74,8 @@ def fig9_modes(n=41, say=print):
             K = ch["gauss_curvature"]
             theta = mode.fields["theta"]
             say(f"   {design.label + ' ' + kind:<17} [{theta.min(): .3f}, {theta.max(): .3f}]   "
-                f"[{K['K_fd_min']: .3e}, {K['K_fd_max']: .3e}]   {ch['energy']['E']:.6f} +- {ch['energy']['quadrature_error_estimate']:.0e}"
+                f"[{K['K_fd_min']: .3e}, {K['K_fd_max']: .3e}]   {ch['energy']['E']:.6f} "
+                f"+- {ch['energy']['quadrature_error_estimate']:.0e}"
                 f"   {'all pass' if ch['all_passed'] else 'FAILED'}")
             ok &= ch["all_passed"]
             rows.append({"design": design.label, "kind": kind, "theta_range": [theta.min(), theta.max()],

@@ -1,7 +1,7 @@
 import os
 
-import sympy as sp
 import pytest
+import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.tensors import DerivationGraph

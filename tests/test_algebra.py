@@ -3,8 +3,9 @@
 Expected values come from SymPy's own arithmetic on the exported expressions (an
 independent implementation) or from known algebraic identities."""
 
-import mpmath
 import pickle
+
+import mpmath
 import pytest
 import sympy as sp
 

@@ -6,10 +6,10 @@ of Lemmas LemmaCell1 and LemmaCell2 (eq:gGapsIdent) on the naive ansatz."""
 import numpy as np
 import pytest
 
+from origami_sym.kinematics.numeric import NumericMechanism
 from origami_sym.recovery.auxiliary import Auxiliary1D, AuxiliarySolveError, algebraic
 from origami_sym.recovery.construct import cellwise_points, gaps
 from origami_sym.recovery.sequence import cell_fields, fitted_order, pattern_in_domain, recover
-from origami_sym.kinematics.numeric import NumericMechanism
 from origami_sym.surface.fields1d import LineFields
 from origami_sym.surface.output import compute_mode
 

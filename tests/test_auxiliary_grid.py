@@ -16,9 +16,15 @@ tails on the box fall ~30x per 4 points (1e-3 at n = 9, 1e-6 at n = 17), and so 
 import numpy as np
 import pytest
 
-from origami_sym.recovery.auxiliary_grid import (AuxiliaryGrid, AuxiliarySolveError, coefficients_from_local,
-                                                 mode_box, mode_local_fields, solve)
 from origami_sym.errors import OrigamiSymError
+from origami_sym.recovery.auxiliary_grid import (
+    AuxiliaryGrid,
+    AuxiliarySolveError,
+    coefficients_from_local,
+    mode_box,
+    mode_local_fields,
+    solve,
+)
 
 U0_GENERIC = np.array([[1.3, 0.4], [0.1, 1.1]])  # non-orthogonal lattice vectors u0~, v0~ (columns)
 CENTER = np.array([0.3, -0.2])

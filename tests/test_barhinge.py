@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from origami_sym.barhinge.energy import BarHingeModel, energies, fold_angles
-from origami_sym.barhinge.fold import fold_document, write_fold
+from origami_sym.barhinge.energy import BarHingeModel, energies
+from origami_sym.barhinge.fold import write_fold
 from origami_sym.barhinge.pattern import mechanism_deformation, pattern_for
 from origami_sym.kinematics.numeric import NumericMechanism
 

@@ -15,11 +15,10 @@ import sympy as sp
 
 import origami_sym
 from origami_sym.identities import verify
-from origami_sym.tensors import DerivationGraph, NODES
+from origami_sym.tensors import NODES, DerivationGraph, serial
 from origami_sym.tensors import cache as disk
-from origami_sym.tensors import serial
-from origami_sym.tensors.graph import Stiffness
 from origami_sym.tensors.evaluate import node_value
+from origami_sym.tensors.graph import Stiffness
 
 PACKAGE = pathlib.Path(origami_sym.__file__).parent
 

@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from origami_sym.cli import main as _main
 from origami_sym.codegen import generator, load
 from origami_sym.codegen.accuracy import DELTAS, end_thetas, reference, relative_error
-from origami_sym.cli import main as _main
 from origami_sym.designs.parse import parse_design
 from origami_sym.errors import IntervalError
 from origami_sym.tensors.graph import DerivationGraph

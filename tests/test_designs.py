@@ -1,8 +1,8 @@
 """Design validation (eq:tangentsConstraints, eq:selfConstraint, eq:bravaisConstraints),
 presets and the Bravais-frame helper."""
 
-import sympy as sp
 import pytest
+import sympy as sp
 
 from origami_sym.algebra.numbers import to_tower
 from origami_sym.algebra.tower import Tower

@@ -7,7 +7,6 @@ from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.designs import eggbox, from_sector_angles, miura
 from origami_sym.identities import verify
 from origami_sym.kinematics.exact import ExactMechanism, cross, dot
-from origami_sym.kinematics.interval import mechanism_interval
 
 
 def _value(m, elem, theta):

@@ -23,9 +23,9 @@ from origami_sym.barhinge.fold import (
 from origami_sym.barhinge.fold_export import SEP
 from origami_sym.barhinge.fold_grid import edge_angles, grid_topology
 from origami_sym.barhinge.pattern import Pattern, mechanism_deformation, pattern_for
-from origami_sym.recovery.study import _write_fold
 from origami_sym.errors import FoldError
 from origami_sym.kinematics.numeric import NumericMechanism
+from origami_sym.recovery.study import _write_fold
 
 
 def _states(design, ell=0.25, M=3, N=2):

@@ -17,17 +17,16 @@ import mpmath
 import pytest
 import sympy as sp
 
+from origami_sym.algebra import numbers as NUM
+from origami_sym.identities import energy as EN
+from origami_sym.identities import sec3_local_bending as LB
+from origami_sym.identities import sec4_moduli as M4
 from origami_sym.identities import verify
 from origami_sym.identities.registry import Identity
 from origami_sym.identities.runner import perturbed, selected
-from origami_sym.identities import energy as EN
-from origami_sym.testing import cells as CELLS
-from origami_sym.algebra import numbers as NUM
-from origami_sym.identities import sec3_local_bending as LB
-from origami_sym.identities import sec4_moduli as M4
 from origami_sym.kinematics.interval import mechanism_interval
-from origami_sym.tensors import DerivationGraph
-from origami_sym.tensors import bending
+from origami_sym.tensors import DerivationGraph, bending
+from origami_sym.testing import cells as CELLS
 
 ROOT = Path(__file__).resolve().parents[1]
 MINE = [i for i in selected() if i.build.__module__ in (LB.__name__, M4.__name__, EN.__name__)]

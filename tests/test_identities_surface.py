@@ -18,11 +18,11 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
+from origami_sym.identities import sec5_surface as S
+from origami_sym.identities import sec5_surface_generic as SG
 from origami_sym.identities import verify
 from origami_sym.identities.registry import IDENTITIES
 from origami_sym.identities.runner import perturbed, selected
-from origami_sym.identities import sec5_surface_generic as SG
-from origami_sym.identities import sec5_surface as S
 
 DESIGN_KEYS = ["bending-twisting-modes", "curvatures-to-strains", "final-omega-param", "gauss-curvature",
                "surface-theory-algebraic", "surface-theory-pde", "gamma-equation-gauss", "ode-1d-reduction"]

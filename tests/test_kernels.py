@@ -13,9 +13,9 @@ import pytest
 from origami_sym.barhinge import kernels
 from origami_sym.barhinge.energy import BarHingeModel, energies
 from origami_sym.barhinge.pattern import mechanism_deformation, pattern_for
+from origami_sym.equilibrium.assembly import System
 from origami_sym.errors import BarHingeError
 from origami_sym.kinematics.numeric import NumericMechanism
-from origami_sym.equilibrium.assembly import System
 
 DPS = 40
 H = mpmath.mpf("1e-12")

@@ -11,10 +11,10 @@ import sympy as sp
 
 from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.algebra.numbers import to_tower
-from origami_sym.designs import eggbox
 from origami_sym.identities import verify
-from origami_sym.kinematics.exact import ExactMechanism, cross, dot
+from origami_sym.kinematics.exact import ExactMechanism, dot
 from origami_sym.kinematics.interval import mechanism_interval
+
 
 @pytest.fixture(autouse=True)
 def fifty_digits():

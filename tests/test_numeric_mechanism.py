@@ -239,7 +239,7 @@ def test_accuracy_floor_near_the_endpoints(name):
     zero (no flat state), that V is a sum of two O(1) terms cancelling to O(delta), and nu
     ~ 1/V: its relative condition number is |theta|/delta (the end moves by O(eps) when the
     design entries are rounded), so the bound is C eps (1 + 1/delta)."""
-    for side, delta, th, errs, _ in ea.measure(name):
+    for side, delta, _th, errs, _ in ea.measure(name):
         for q in ("norm_u", "norm_v", "u", "v"):
             assert errs[q] <= 16 * EPS, (name, side, delta, q, errs[q])
         simple_mv_zero = _vanishing(name, side) in ({1}, {3})

@@ -15,11 +15,11 @@ import pytest
 from scipy.linalg import expm
 
 from origami_sym.barhinge import energy
-from origami_sym.recovery import construct
-from origami_sym.recovery.construct import CellFields, assemble, build, cellwise_points, gaps, max_abs_gap
 from origami_sym.barhinge.energy import BarHingeModel, energies, quadratic
 from origami_sym.barhinge.pattern import VARIANT, mechanism_deformation, pattern_for
 from origami_sym.kinematics.numeric import NumericMechanism
+from origami_sym.recovery import construct
+from origami_sym.recovery.construct import CellFields, assemble, build, cellwise_points, gaps, max_abs_gap
 from origami_sym.surface.fields1d import LineFields, Lines
 
 

@@ -7,12 +7,12 @@ import pytest
 
 from origami_sym.barhinge.energy import BarHingeModel
 from origami_sym.barhinge.pattern import pattern_for
-from origami_sym.errors import SceneError
 from origami_sym.equilibrium import boundary as bc
 from origami_sym.equilibrium.assembly import System
 from origami_sym.equilibrium.newton import newton
 from origami_sym.equilibrium.scene import load_scene_file
 from origami_sym.equilibrium.solve import relax
+from origami_sym.errors import SceneError
 
 
 @pytest.fixture
@@ -235,8 +235,8 @@ def test_assembled_hessian_is_the_derivative_of_the_assembled_gradient(paper_miu
 
 
 def test_pardiso_option_agrees_with_superlu_or_names_the_missing_extra(small):
-    from origami_sym.errors import BarHingeError
     from origami_sym.equilibrium.newton import NewtonOptions
+    from origami_sym.errors import BarHingeError
 
     pattern, x, y, clamped = small
     system = System(pattern, BarHingeModel(), clamped=clamped)

@@ -15,8 +15,7 @@ import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.surface.coefficients import Coefficients, m_matrix, m_matrix_printed
-from origami_sym.surface.modes import (SoftModeError, constants_from_initial, solve_profile,
-                                       solve_profile_reduced)
+from origami_sym.surface.modes import SoftModeError, constants_from_initial, solve_profile, solve_profile_reduced
 from origami_sym.surface.output import TOLERANCES, compute_mode, run_checks
 from origami_sym.surface.reconstruct import Domain
 
@@ -118,7 +117,7 @@ def test_gauss_curvature_signs(fig9):
         assert K[(name, "twist")][1] < 0
     assert K[("Miura", "mixed")][1] < 0
     assert K[("Eggbox", "mixed")][0] < 0 < K[("Eggbox", "mixed")][1]  # both signs in one sample
-    for k, (mode, ch) in fig9.items():
+    for k, (_mode, ch) in fig9.items():
         assert ch["gauss_curvature"]["sign_agrees_signGC"], k
 
 

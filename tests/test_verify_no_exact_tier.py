@@ -8,9 +8,9 @@ import sympy as sp
 from origami_sym.designs.design import Design
 from origami_sym.designs.parse import parse_design
 from origami_sym.identities import verify
+from origami_sym.identities.runner import selected
 from origami_sym.kinematics.tiers import exact_tier_unavailable_reason as exact_tier_reason
 from origami_sym.kinematics.tiers import rationalized as sampling_design
-from origami_sym.identities.runner import selected
 
 FLOAT_GENERIC = "vectors(t1=[1, -0.5, 0], t2=[0.3333, 1, 0.5], t3=[-1, -0.5, 0], t4=[0, -1, 0.5])"
 DESIGN_KEYS = [i.key for i in selected() if i.kind == "design"]

@@ -63,7 +63,7 @@ class TowerPoint:
         return _magnitude(elem, self.s, self.radicals)
 
     @classmethod
-    def at_theta(cls, tower, theta, complex_ok: bool = False) -> "TowerPoint":
+    def at_theta(cls, tower, theta, complex_ok: bool = False) -> TowerPoint:
         """The point s = tan(theta/2) for an angle ``theta`` (mpf, float, int or str)."""
         return cls(tower, mpmath.tan(mpmath.mpf(theta) / 2), complex_ok=complex_ok)
 

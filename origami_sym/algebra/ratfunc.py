@@ -52,15 +52,15 @@ class RatFunc:
 
     # construction helpers -------------------------------------------------
     @classmethod
-    def constant(cls, value) -> "RatFunc":
+    def constant(cls, value) -> RatFunc:
         return cls(_as_poly(value))
 
     @classmethod
-    def s(cls) -> "RatFunc":
+    def s(cls) -> RatFunc:
         return cls(flint.fmpq_poly([0, 1]), _ONE, _normalized=True)
 
     # arithmetic -------------------------------------------------------------
-    def __add__(self, other: "RatFunc") -> "RatFunc":
+    def __add__(self, other: RatFunc) -> RatFunc:
         # Henrici: with g = gcd(b, d), a/b + c/d = (a d/g + c b/g)/(b d/g), and only gcd(num, g)
         # can cancel; the full gcd of the product was the verification hot spot (issue 11)
         a, b, c, d = self.num, self.den, other.num, other.den
@@ -83,13 +83,13 @@ class RatFunc:
             num, den = num // h, den // h
         return RatFunc(num, den, _normalized=True)
 
-    def __sub__(self, other: "RatFunc") -> "RatFunc":
+    def __sub__(self, other: RatFunc) -> RatFunc:
         return self + (-other)
 
-    def __neg__(self) -> "RatFunc":
+    def __neg__(self) -> RatFunc:
         return RatFunc(-self.num, self.den, _normalized=True)
 
-    def __mul__(self, other: "RatFunc") -> "RatFunc":
+    def __mul__(self, other: RatFunc) -> RatFunc:
         # cross-cancel gcd(a, d), gcd(c, b) of reduced inputs: the product is then reduced
         a, b, c, d = self.num, self.den, other.num, other.den
         if a.is_zero() or c.is_zero():
@@ -101,12 +101,12 @@ class RatFunc:
             c, b = c // g2, b // g2
         return RatFunc(a * c, b * d, _normalized=True)
 
-    def inverse(self) -> "RatFunc":
+    def inverse(self) -> RatFunc:
         if self.num.is_zero():
             raise ZeroDivisionError("inverse of the zero rational function")
         return RatFunc(self.den, self.num)
 
-    def __truediv__(self, other: "RatFunc") -> "RatFunc":
+    def __truediv__(self, other: RatFunc) -> RatFunc:
         return self * other.inverse()
 
     def __eq__(self, other) -> bool:
@@ -121,14 +121,14 @@ class RatFunc:
     def is_constant(self) -> bool:
         return self.num.degree() <= 0 and self.den.degree() == 0
 
-    def derivative(self) -> "RatFunc":
+    def derivative(self) -> RatFunc:
         """d/ds."""
         return RatFunc(
             self.num.derivative() * self.den - self.num * self.den.derivative(),
             self.den * self.den,
         )
 
-    def sqrt(self) -> "RatFunc | None":
+    def sqrt(self) -> RatFunc | None:
         """The exact square root in Q(s) (leading coefficient > 0), or None."""
         if self.num.is_zero():
             return self

@@ -35,11 +35,11 @@ MAX_CONSTANT_LEVELS = 6
 @dataclass
 class Level:
     name: str
-    D: "Elem"
+    D: Elem
     sign: int
     kind: str  # "constant" or "theta"
-    dD: "Elem | None" = None  # dD/ds, cached
-    half_log_derivative: "Elem | None" = None  # D'/(2D), cached
+    dD: Elem | None = None  # dD/ds, cached
+    half_log_derivative: Elem | None = None  # D'/(2D), cached
     symbol: sp.Symbol = field(default=None)
 
 
@@ -50,31 +50,31 @@ class Tower:
         self.levels: list[Level] = []
 
     # element constructors -------------------------------------------------
-    def rf(self, value: RatFunc) -> "Elem":
+    def rf(self, value: RatFunc) -> Elem:
         return Elem(self, 0, value, None)
 
-    def const(self, value) -> "Elem":
+    def const(self, value) -> Elem:
         return self.rf(RatFunc.constant(value))
 
-    def s(self) -> "Elem":
+    def s(self) -> Elem:
         return self.rf(RatFunc.s())
 
-    def zero(self) -> "Elem":
+    def zero(self) -> Elem:
         return self.const(0)
 
-    def one(self) -> "Elem":
+    def one(self) -> Elem:
         return self.const(1)
 
-    def cos_theta(self) -> "Elem":
+    def cos_theta(self) -> Elem:
         s2 = RatFunc(flint.fmpq_poly([0, 0, 1]))
         one = RatFunc.constant(1)
         return self.rf((one - s2) / (one + s2))
 
-    def sin_theta(self) -> "Elem":
+    def sin_theta(self) -> Elem:
         return self.rf(RatFunc(flint.fmpq_poly([0, 2]), flint.fmpq_poly([1, 0, 1])))
 
     # square roots -------------------------------------------------------------
-    def sqrt(self, D: "Elem", name: str, kind: str, sign_at=None) -> "Elem":
+    def sqrt(self, D: Elem, name: str, kind: str, sign_at=None) -> Elem:
         """sqrt(D) as an element, adjoining a level only if D is not a square.
 
         ``sign_at(candidate)`` returns +1 or -1: the sign that makes the exact root
@@ -104,7 +104,7 @@ class Tower:
         level.symbol = sp.Symbol(name, positive=True)
         return elem
 
-    def _denest(self, D: "Elem", name, sign_at):
+    def _denest(self, D: Elem, name, sign_at):
         """sqrt(a + b rho) = p + b rho/(2p) with p^2 = (a + n)/2, n^2 = a^2 - b^2 rho^2.
 
         When the norm is a square this adjoins sqrt of a *lower* element instead of
@@ -160,7 +160,7 @@ class Elem:
         return self, self.tower.zero()
 
     @staticmethod
-    def make(tower: Tower, k: int, a: "Elem", b: "Elem") -> "Elem":
+    def make(tower: Tower, k: int, a: Elem, b: Elem) -> Elem:
         if b.is_zero():
             return a
         return Elem(tower, k, a, b)
@@ -170,7 +170,7 @@ class Elem:
         return self.k == 0 and self.a.is_zero()
 
     # arithmetic ---------------------------------------------------------------
-    def _coerce(self, other) -> "Elem":
+    def _coerce(self, other) -> Elem:
         if isinstance(other, Elem):
             return other
         if isinstance(other, (int, sp.Rational, flint.fmpq)):
@@ -220,19 +220,19 @@ class Elem:
 
     __rmul__ = __mul__
 
-    def conjugate(self) -> "Elem":
+    def conjugate(self) -> Elem:
         if self.k == 0:
             return self
         return Elem(self.tower, self.k, self.a, -self.b)
 
-    def norm(self) -> "Elem":
+    def norm(self) -> Elem:
         """a^2 - b^2 D_k: the product with the conjugate, one level down."""
         if self.k == 0:
             return self
         D = self.tower.levels[self.k - 1].D
         return self.a * self.a - self.b * self.b * D
 
-    def inverse(self) -> "Elem":
+    def inverse(self) -> Elem:
         if self.is_zero():
             raise ZeroDivisionError("inverse of zero in the quadratic tower")
         if self.k == 0:
@@ -265,7 +265,7 @@ class Elem:
         return x.a
 
     # calculus ---------------------------------------------------------------------
-    def d_ds(self) -> "Elem":
+    def d_ds(self) -> Elem:
         if self.k == 0:
             return Elem(self.tower, 0, self.a.derivative(), None)
         level = self.tower.levels[self.k - 1]
@@ -277,7 +277,7 @@ class Elem:
             self.tower, self.k, self.a.d_ds(), self.b.d_ds() + self.b * level.half_log_derivative
         )
 
-    def d_dtheta(self) -> "Elem":
+    def d_dtheta(self) -> Elem:
         """d/dtheta = (1 + s^2)/2 d/ds for s = tan(theta/2)."""
         factor = self.tower.rf(RatFunc(flint.fmpq_poly([flint.fmpq(1, 2), 0, flint.fmpq(1, 2)])))
         return factor * self.d_ds()

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 from origami_sym.errors import OptionError, ParseError
 
@@ -358,7 +358,8 @@ def generation_plan(designs: Sequence, quantities=None, name=None, bending_hessi
                     progress: Callable | None = None) -> list:
     """Generated modules (in memory) for DESIGN texts, bundled names or Design objects;
     ``progress(module)`` is called as each one is generated."""
-    from origami_sym.codegen.generator import BUNDLED, ModuleSpec, generate as _generate, input_hash
+    from origami_sym.codegen.generator import BUNDLED, ModuleSpec, input_hash
+    from origami_sym.codegen.generator import generate as _generate
     from origami_sym.codegen.quantities import DEFAULT_QUANTITIES
 
     quantities = tuple(quantities) if quantities else DEFAULT_QUANTITIES  # ModuleSpec checks the names
@@ -484,9 +485,9 @@ from origami_sym.api.modes import (  # noqa: E402  (the second half of the front
     write_soft_mode,
 )
 
-__all__ = ["KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyReport", "bending_hessians",
-           "check_generated", "check_module_name", "check_output_dir", "check_quantity_names", "closed_form",
-           "default_generated_dir", "design", "design_summary", "extra_generated", "eggbox", "estimate_recovery_memory", "evaluate",
-           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery_study", "relax",
-           "recovery_options", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report", "theta_values", "vectors", "verify",
-           "write_generated", "write_soft_mode"]
+__all__ = ["KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyReport", "bending_hessians", "check_generated",
+           "check_module_name", "check_output_dir", "check_quantity_names", "closed_form", "default_generated_dir",
+           "design", "design_summary", "eggbox", "estimate_recovery_memory", "evaluate", "extra_generated",
+           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery_options",
+           "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report",
+           "theta_values", "vectors", "verify", "write_generated", "write_soft_mode"]

@@ -300,8 +300,8 @@ def recovery_study(source: Design | SoftMode, levels: Sequence[int] = (3, 4, 5, 
 
 
 def _run_study(mode, levels, model, ansatzes, solver, out_dir, fold_path, progress):
-    from origami_sym.recovery.study import convergence_study, write_plot, write_tables
     from origami_sym.outputs import StagedDirectory
+    from origami_sym.recovery.study import convergence_study, write_plot, write_tables
 
     def on_level(partial):
         if progress is not None:

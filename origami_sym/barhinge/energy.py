@@ -29,9 +29,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.errors import BarHingeError
-
 from origami_sym.barhinge.pattern import VARIANT
+from origami_sym.errors import BarHingeError
 
 BLOCK = 1 << 14  # panels per block (measured best; larger blocks spill the L2 cache)
 

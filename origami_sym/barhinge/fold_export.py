@@ -33,10 +33,10 @@ import tempfile
 
 import numpy as np
 
-from origami_sym.version import __version__
 from origami_sym.barhinge.fold_grid import BOUNDARY, CREASE, DIAGONAL, edge_angles, grid_topology
 from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import FoldError
+from origami_sym.version import __version__
 
 SEP = (",", ":")
 CHUNK = 1 << 15  # array rows per json.dumps call when streaming

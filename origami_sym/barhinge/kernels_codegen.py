@@ -170,7 +170,8 @@ def generate_source() -> str:
         "",
         "",
     ]
-    L += _kernel_lines("_k_panel", Yp, Pp, outp, "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient, O[14:92] Hessian upper")
+    L += _kernel_lines("_k_panel", Yp, Pp, outp,
+                       "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient, O[14:92] Hessian upper")
     L += ["", ""]
     L += _kernel_lines("_k_hinge", Yh, (), outh, "hinge: O[0] angle, O[1:16] gradient, O[16:136] Hessian upper")
     L += ["", ""]

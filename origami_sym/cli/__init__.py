@@ -12,9 +12,8 @@ from __future__ import annotations
 import os
 import sys
 
-from origami_sym.cli import common
+from origami_sym.cli import common, generate, interval, recovery, relax, run, show, soft_mode, verify
 from origami_sym.cli import eval as eval_command
-from origami_sym.cli import generate, interval, recovery, relax, run, show, soft_mode, verify
 
 COMMANDS = (run, eval_command, interval, verify, soft_mode, generate, recovery, relax, show)
 _MAX_MESSAGE = 600  # a message is one readable line, not an expression dump

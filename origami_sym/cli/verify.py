@@ -22,7 +22,6 @@ def add_parser(sub):
 
 def run(args) -> int:
     from origami_sym import api
-
     from origami_sym.identities.runner import selected
     from origami_sym.progress import Progress
 

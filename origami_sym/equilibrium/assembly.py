@@ -56,8 +56,7 @@ class System:
     def __init__(self, pattern, model, clamped=None, x=None, fold_convention="both"):
         if fold_convention not in CONVENTIONS:
             raise BarHingeError(f"fold convention must be one of {CONVENTIONS}, got {fold_convention!r}")
-        for name, phi, k in (("stretching", model.phi_str, 4), ("bending", model.phi_bend, 2),
-                             ("fold", model.phi_fold, 2)):
+        for name, phi in (("stretching", model.phi_str), ("bending", model.phi_bend), ("fold", model.phi_fold)):
             if not isinstance(phi, Quadratic):
                 raise BarHingeError(f"the solver's kernels need quadratic densities; the {name} density is {phi!r}")
         self.pattern, self.model, self.fold_convention = pattern, model, fold_convention

@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from origami_sym.barhinge.energy import energies
-from origami_sym.recovery.sequence import _line_fields, fitted_order, recover
 from origami_sym.equilibrium.assembly import System
 from origami_sym.equilibrium.boundary import Clamp, strip
 from origami_sym.equilibrium.solve import relax
+from origami_sym.recovery.sequence import _line_fields, fitted_order, recover
 
 
 def measures(mode, pattern, origin, y, model, clamped):

@@ -23,7 +23,8 @@ def _e(d):
 
 def markdown_table(result):
     m = result["model"]
-    lines = [f"# Relaxation: {result['design']}, scene {result['scene']}" + (f" ({result['mode']} mode)" if "mode" in result else ""),
+    mode = f" ({result['mode']} mode)" if "mode" in result else ""
+    lines = [f"# Relaxation: {result['design']}, scene {result['scene']}{mode}",
              "", f"alpha_s = {m['alpha_s']:g}, alpha_b = {m['alpha_b']:g}, alpha_f = {m['alpha_f']:g}; "
              f"fold convention: {m['fold_convention']}; solver: {result['solver']}", ""]
     if result["scene"] == "recovery":

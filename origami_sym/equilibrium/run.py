@@ -17,8 +17,8 @@ import pathlib
 
 import numpy as np
 
-from origami_sym.errors import SceneError
 from origami_sym.equilibrium.newton import SOLVERS, NewtonOptions
+from origami_sym.errors import SceneError
 
 SCENES = ("recovery", "bend", "twist")
 MODES = ("bend", "twist", "mixed")
@@ -77,10 +77,10 @@ def _scene_pattern(design, ell, cells):
 
 
 def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep):
-    from origami_sym.kinematics.numeric import NumericMechanism
     from origami_sym.equilibrium.assembly import System
     from origami_sym.equilibrium.solve import relax
     from origami_sym.equilibrium.surface import effective_surface
+    from origami_sym.kinematics.numeric import NumericMechanism
 
     ell = 2.0 ** -level
     pattern = _scene_pattern(design, ell, cells)

@@ -44,8 +44,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.errors import SceneError
 from origami_sym.equilibrium import boundary as bc
+from origami_sym.errors import SceneError
 
 
 def _unit(v):

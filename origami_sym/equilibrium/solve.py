@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from origami_sym.errors import SceneError
 from origami_sym.equilibrium.boundary import check_pins_rigid_motions
 from origami_sym.equilibrium.newton import NewtonOptions, newton
+from origami_sym.errors import SceneError
 
 MAX_STEP_ANGLE = 0.05
 
@@ -62,7 +62,8 @@ def relax(system, y0, clamps, forces=None, load_steps=None, options=None):
     summary = {
         "vertices": system.n_vertices, "free_dofs": system.n_free, "clamped": int(mask.sum()),
         "E_initial": energies_dict(E0), "E_final": energies_dict(last.energies),
-        "work": 0.0 if forces is None else float(np.sum(np.asarray(forces) * (y - y0))), "iterations": int(sum(r.iterations for r in reports)),
+        "work": 0.0 if forces is None else float(np.sum(np.asarray(forces) * (y - y0))),
+        "iterations": int(sum(r.iterations for r in reports)),
         "load_steps": steps, "grad_norm": last.grad_norm, "grad_ref": last.grad_ref, "grad_floor": last.grad_floor,
         "converged": bool(all(r.converged for r in reports)), "stop_reason": last.reason,
         "solver": last.solver, "fold_convention": system.fold_convention,

@@ -12,8 +12,8 @@ from origami_sym.algebra.tower_linalg import inverse, kernel_certificate, matmul
 from origami_sym.identities.common import KERNEL as _KERNEL
 from origami_sym.identities.common import TOWER as _TOWER
 from origami_sym.identities.common import graph_cached
-from origami_sym.identities.sec3_local_bending import bend_kernel
 from origami_sym.identities.registry import Residuals, identity
+from origami_sym.identities.sec3_local_bending import bend_kernel
 from origami_sym.kinematics.exact import cross, dot
 
 U_TERMS, V_TERMS = (1, 3), (2, 4)  # K_u0 = b1 P1 + b3 P3 acts on z_u, K_v0 = b2 P2 + b4 P4 on z_v

@@ -21,8 +21,8 @@ so no free symbol ever has to enter the tower.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 
 @dataclass

@@ -57,7 +57,10 @@ def selected(keys=None):
     return [IDENTITIES[k] for k in keys]
 
 
-def perturbed(ident: Identity, factor=sp.Rational(8, 7)) -> Identity:
+_PERTURBATION = sp.Rational(8, 7)
+
+
+def perturbed(ident: Identity, factor=_PERTURBATION) -> Identity:
     """The same identity with its first right-hand side scaled by ``factor`` (must fail)."""
 
     def build(*args):

@@ -247,7 +247,7 @@ def _step8(printed):
     kap = sp.symbols("kappa1:5", real=True)
     alpha_b = -2
     energy, rhs = 0, 0
-    for kk, (i, j) in enumerate(PANELS, start=1):
+    for kk, _panel in enumerate(PANELS, start=1):
         nu, bm, bp = sp.symbols(f"nu{kk} bm{kk} bp{kk}", positive=True)
         h11, h12, h22 = sp.symbols(f"H11_{kk} H12_{kk} H22_{kk}", real=True)
         c1, c2, e1, e2 = sp.symbols(f"c1_{kk} c2_{kk} e1_{kk} e2_{kk}", real=True)

@@ -301,7 +301,7 @@ def _gauss(g):
     a, b, _, _, A = _lattice_scalars(m)
     L = g["Lambda"]
     items = []
-    for n1, n2, p, q, K_pq, F in _gauss_pairs(m):
+    for n1, n2, p, q, K_pq, F in _gauss_pairs(m):  # noqa: B007  (F, the metric, is the same for all pairs)
         closed = -(a * b) * p[0] * q[0] - p[1] * q[1]
         lam = sum((p[i] * L[i][j] * q[j] for i in range(2) for j in range(2)), m.tower.zero()) / A
         items.append((f"K({n1},{n2}) = -(u'.u)(v'.v) k k - t t", K_pq, closed))
@@ -325,7 +325,7 @@ def _sign_gc(g):
     m = g["mechanism"]
     lu, lv, dlu, dlv = orthogonal_lambdas(m)
     items = []
-    for n1, n2, p, q, K_pq, F in _gauss_pairs(m):
+    for n1, n2, p, q, K_pq, F in _gauss_pairs(m):  # noqa: B007  (F, the metric, is the same for all pairs)
         closed = -(dlu * dlv * lu * lv) * p[0] * q[0] - p[1] * q[1]
         items.append((f"K({n1},{n2}) = -lu' lv' lu lv k k - t t", K_pq, closed))
     items.append(("det I = (lambda_u lambda_v/A0)^2 > 0", F.det(F.I), (lu * lv / F.A0) ** 2))

@@ -15,6 +15,7 @@ import sympy as sp
 from origami_sym.identities.registry import Residuals, identity
 from origami_sym.identities.sec5_surface import CAYLEY, brioschi_numerator, cayley_rotation
 
+
 def _sym_jet_functions(order=3):
     """Symbols f_j = d^j f/dtheta^j at theta(x0) for f = u1, u2, v1, v2 (u, v planar)."""
     return {f: sp.symbols(f"{f}_0:{order + 1}", real=True) for f in ("u1", "u2", "v1", "v2")}

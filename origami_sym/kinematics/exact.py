@@ -70,7 +70,7 @@ class ExactMechanism:
             u0 = sub(t1, t3)
             self.f1 = scale(T.sqrt(dot(u0, u0), "norm_u0", "constant", numeric_sign).inverse(), u0)
         self.f2 = cross(self.f3, self.f1)
-        self.reference_lattice  # adjoin its constant levels before any theta level
+        _ = self.reference_lattice  # adjoin its constant levels before any theta level
         self._build_dynamic()
 
     # Appendix A ------------------------------------------------------------------

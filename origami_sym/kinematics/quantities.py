@@ -17,9 +17,9 @@ generation and the command-line help all read this one table.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
 from dataclasses import dataclass
 from math import prod
-from typing import Callable
 
 import numpy as np
 

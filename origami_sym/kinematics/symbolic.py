@@ -468,7 +468,8 @@ class SymbolicMechanism:
         # eps/delta where V_ijk -> 0 at the interval ends (B and K ~ 1/V); the stable forms keep
         # eps. The code generator applies these rewrites (an identity: V_ijk is rotation
         # invariant and the stable forms are V_ijk of t^d by construction).
-        from origami_sym.kinematics.exact import cross as _xcross, dot as _xdot
+        from origami_sym.kinematics.exact import cross as _xcross
+        from origami_sym.kinematics.exact import dot as _xdot
 
         self.rewrites = {}
         for (i, j, k), val in self.V.items():
@@ -505,4 +506,5 @@ class SymbolicMechanism:
         return mechanism_interval(self.design)
 
 
-__all__ = ["HalfCos", "HalfSin", "Named", "OPAQUE", "named_value", "SqrtPos", "SymElem", "SymbolicMechanism", "SymbolicTower", "THETA"]
+__all__ = ["HalfCos", "HalfSin", "Named", "OPAQUE", "named_value", "SqrtPos", "SymElem", "SymbolicMechanism",
+           "SymbolicTower", "THETA"]

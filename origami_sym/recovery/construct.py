@@ -20,7 +20,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from origami_sym.errors import BarHingeError
-
 from origami_sym.surface.fields1d import Lines, block, periodic
 
 BLOCK = 1 << 14  # cells per block: the per-cell temporaries stay in the CPU caches

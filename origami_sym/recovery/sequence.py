@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from origami_sym.recovery.construct import CellFields, build
 from origami_sym.barhinge.energy import BarHingeModel, energies
 from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import BarHingeError
+from origami_sym.recovery.construct import CellFields, build
 from origami_sym.surface.fields1d import Lines
 
 

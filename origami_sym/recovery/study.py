@@ -66,8 +66,8 @@ def _result(mode, rows, model, ansatzes, auxiliary, E_eff, quad):
     orders = {}
     for ansatz in ansatzes:
         get = (lambda r, key: r[key]) if ansatz == ansatzes[0] else (lambda r, key, a=ansatz: r[a][key])
-        o = ({key: fitted_order(ells, [get(r, key) for r in rows]) for key in KEYS + ("abs_E_bend_minus_E_eff", "abs_E_bend_minus_E_eff_covered")}
-             if len(rows) > 1 else {})
+        keys = KEYS + ("abs_E_bend_minus_E_eff", "abs_E_bend_minus_E_eff_covered")
+        o = {key: fitted_order(ells, [get(r, key) for r in rows]) for key in keys} if len(rows) > 1 else {}
         if ansatz == ansatzes[0]:
             orders.update(o)
         else:

@@ -23,8 +23,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from origami_sym.surface.coefficients import Coefficients
-from origami_sym.surface.modes import (SoftModeError, constants_from_initial, direction_vector, omega_fields,
-                                       solve_profile, solve_profile_reduced)
+from origami_sym.surface.modes import (
+    SoftModeError,
+    constants_from_initial,
+    direction_vector,
+    solve_profile,
+    solve_profile_reduced,
+)
 from origami_sym.surface.reconstruct import ChebProfile, Domain, FrameIntegrator
 
 
@@ -152,7 +157,6 @@ class SoftMode:
         fp = self.cheb(sp_)
         cp = C.evaluate(fp["theta"])
         U0inv = np.linalg.inv(C.U0)  # rows: coefficients of e_k in (u0~, v0~)? (columns = e_k coords)
-        grad_th = np.stack([a * fp["zeta"], b * fp["zeta"]], -1)
         Ay = np.einsum("mab,mbk->mak", R0, cp.A_eff)  # R A_eff: columns d_1 y, d_2 y
         om_e = [U0inv[0, k] * fp["omega_u0"] + U0inv[1, k] * fp["omega_v0"] for k in range(2)]
         dy_err = max(np.max(np.abs(d1 - Ay[..., 0])), np.max(np.abs(d2 - Ay[..., 1])))
@@ -187,7 +191,6 @@ class SoftMode:
                              np.einsum("...ab,...bk->...ak", self.R_eff, C.evaluate(self.fields["theta"]).A_eff))
                              - np.einsum("...ak,...al->...kl", C.evaluate(self.fields["theta"]).A_eff,
                                          C.evaluate(self.fields["theta"]).A_eff))))}
-        sign_th = np.sign(K_th)
         strong = np.abs(K_th) > 1e-6 * max(1e-300, float(np.max(np.abs(K_th))))
         out["fundamental_forms"] = {
             "II_fd_vs_derived_max": float(np.max(np.abs(II_lat_num - II_lat))),

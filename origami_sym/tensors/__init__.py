@@ -1,5 +1,5 @@
 """Tensors of the effective theory as lazily derived, cached graph nodes."""
 
-from origami_sym.tensors.graph import DerivationGraph, NODES
+from origami_sym.tensors.graph import NODES, DerivationGraph
 
 __all__ = ["DerivationGraph", "NODES"]

@@ -8,11 +8,11 @@ quadratic tower (matrices as nested lists).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from origami_sym.algebra.numbers import to_tower
-from origami_sym.kinematics.exact import ExactMechanism, cross, dot, sub
+from origami_sym.kinematics.exact import ExactMechanism, cross, dot
 from origami_sym.kinematics.quantities import QUANTITIES
 from origami_sym.tensors import bending
 

@@ -170,9 +170,9 @@ def _closed_form_end(P, direction):
         delta_zeros = [z for z in delta_zeros if abs(z - theta_V) > spread]
     if delta_zeros and direction * delta_zeros[0] < direction * theta_V:
         th = delta_zeros[0]
-        return th, _bound(P, lambda u: _delta(P, u), th, P.scale_Delta), mpmath.mpf(0)
+        return th, _bound(P, lambda u: _delta(P, u), th, P.scale_Delta), mpmath.mpf(0), "Delta"
     size_13 = mpmath.sqrt(_dot(P.t[0], P.t[0]) * _dot(P.t[2], P.t[2]))  # the size of t1.a3, t1.b3
-    return theta_V, _bound(P, v341, theta_V, size_13), spread
+    return theta_V, _bound(P, v341, theta_V, size_13), spread, ("double" if spread else (3, 4, 1))
 
 
 def _bisect(f, lo, hi, sign_lo):
@@ -188,7 +188,10 @@ def _bisect(f, lo, hi, sign_lo):
 
 
 def _end(P, direction):
-    theta_c, bound, spread = _closed_form_end(P, direction)
+    theta_c, bound, spread, kind = _closed_form_end(P, direction)
+    # the last sample sits just inside the end: exactly at a flat or fully folded state t2d is
+    # a 0/0 (b = c = 0) in the direct geometry
+    last = theta_c * (1 - mpmath.sqrt(P.rel) / _GRID)
     reference = _quantities(P, mpmath.mpf(0))
     noise_V = 8 * P.rel * P.scale_V
     for key in ((2, 3, 4), (4, 1, 2)):
@@ -196,24 +199,30 @@ def _end(P, direction):
         f = lambda th, key=key: _quantities(P, th)[key]  # noqa: E731
         previous = mpmath.mpf(0)
         for j in range(1, _GRID + 1):
-            th = theta_c * j / _GRID
+            th = theta_c * j / _GRID if j < _GRID else last
             if sign * f(th) < -noise_V:
                 root = _bisect(f, previous, th, sign)
                 # at a double zero of Delta (flat state) every V_ijk vanishes too; for data with
                 # rounding noise their zeros scatter by ~sqrt(noise) around it: the same event
                 if direction * root < direction * theta_c and abs(root - theta_c) > spread:
-                    theta_c, bound = root, _bound(P, f, root, P.scale_V)
+                    theta_c, bound, kind = root, _bound(P, f, root, P.scale_V), key
                 break
             previous = th
-    return theta_c, bound
+    return theta_c, bound, kind
 
 
-def _vanishing(P, theta):
+def _vanishing(P, theta, kind):
+    """The quantities that vanish at the end: the one that located it, plus any other within
+    noise. V_123 = 0 (Delta = 0) together with V_341 = 0 makes t2 and t4 lie in the plane of
+    t1 and t3, so at a double zero of Delta all four V_ijk vanish (flat or fully folded)."""
+    if kind == "double":
+        return sorted([*TRIPLES, "Delta"], key=str)
+    located = {"Delta", (1, 2, 3)} if kind == "Delta" else {kind}
     values = _quantities(P, theta)
     tol = 1000 * mpmath.sqrt(P.rel)
     scales = {k: P.scale_V for k in TRIPLES}
     scales["Delta"] = P.scale_Delta
-    return sorted((k for k, v in values.items() if abs(v) <= tol * scales[k]), key=str)
+    return sorted(located | {k for k, v in values.items() if abs(v) <= tol * scales[k]}, key=str)
 
 
 @lru_cache(maxsize=64)
@@ -223,7 +232,7 @@ def numeric_interval(design: Design):
         P = _vertex(design)
         ends = []
         for direction in (-1, 1):
-            theta, bound = _end(P, direction)
+            theta, bound, kind = _end(P, direction)
             ends.append(Endpoint(theta=theta, exact=None, s_minimal_polynomial="n/a (numeric end)",
-                                 vanishing=_vanishing(P, theta), error_bound=bound))
+                                 vanishing=_vanishing(P, theta, kind), error_bound=bound))
     return MechanismInterval(minus=ends[0], plus=ends[1])

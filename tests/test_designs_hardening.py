@@ -228,3 +228,15 @@ def test_algebra_numbers_and_tower_have_no_import_cycle():
 
     assert "origami_sym.algebra.numbers" not in imports("tower")
     assert not {m for m in imports("evaluate") if m.startswith("origami_sym")}
+
+
+@pytest.mark.parametrize("text", ["miura(fold=1/2)", "miura(l=0.5)"])
+def test_generate_accepts_designs_outside_the_exact_tier(text, tmp_path):
+    from origami_sym.cli import main
+    from origami_sym.codegen import load
+
+    assert main(["generate", text, "--name", "outside", "-q", "nu", "-o", str(tmp_path)]) == 0
+    module = load("outside", directory=tmp_path, reload=True)
+    design = parse_design(text)
+    assert abs(float(module.nu(0.2)) - _nu(design, 0.2)) < 1e-12
+    assert abs(module.INTERVAL[0] - float(mechanism_interval(design).theta_minus)) < 1e-12

@@ -240,3 +240,19 @@ def test_generate_accepts_designs_outside_the_exact_tier(text, tmp_path):
     design = parse_design(text)
     assert abs(float(module.nu(0.2)) - _nu(design, 0.2)) < 1e-12
     assert abs(module.INTERVAL[0] - float(mechanism_interval(design).theta_minus)) < 1e-12
+
+
+def test_verify_reports_the_exact_tier_not_applicable_with_the_reason():
+    from origami_sym.identities import verify
+
+    design = parse_design("miura(fold=1/2)")
+    with pytest.raises(InexactDesignError, match="cos\\(1/2\\)"):
+        verify(design, tier="exact")
+    from origami_sym.identities.runner import selected
+
+    ident = [i for i in selected() if i.kind == "design"][0]
+    rows = verify(design, tier="all", identities=[ident])
+    exact = [r for r in rows if r.tier == "exact"][0]
+    sampled = [r for r in rows if r.tier == "sampled"][0]
+    assert exact.status == "n/a" and "cos(1/2)" in exact.detail
+    assert sampled.status == "proved"

@@ -75,16 +75,14 @@ def _scale(x, factor):
 
 def verify(design=None, tier="exact", keys=None, hessians=None, identities=None, use_printed=False):
     """Results for every (selected) identity and tier. ``tier`` is exact, sampled or all."""
-    from origami_sym.tensors import DerivationGraph
-
     from origami_sym.errors import InexactDesignError
     from origami_sym.kinematics.tiers import exact_tier_unavailable_reason, rationalized
+    from origami_sym.tensors import DerivationGraph
 
     tiers = ("exact", "sampled") if tier == "all" else (tier,)
-    if design is not None and "exact" in tiers:
-        reason = exact_tier_unavailable_reason(design)
-        if reason is not None:
-            raise InexactDesignError(f"exact verification does not apply: {reason} (the sampled tier does)")
+    reason = exact_tier_unavailable_reason(design) if design is not None and "exact" in tiers else None
+    if reason is not None and tier == "exact":
+        raise InexactDesignError(f"exact verification does not apply: {reason} (the sampled tier does)")
     # the sampled tier evaluates the exact tower of the design's rational stand-in when the
     # design itself is outside the exact tier (floats, non-constructible numbers)
     graph = DerivationGraph(rationalized(design), hessians=hessians) if design is not None else None
@@ -96,7 +94,11 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
         if builder is None:
             continue
         for t in tiers:
-            results.append(_run_one(ident, builder, t, graph))
+            if t == "exact" and reason is not None and ident.kind == "design":
+                results.append(Result(ident.key, ident.label, ident.statement, ident.kind, t, "n/a",
+                                      ident.method, 0.0, reason, ident.erratum))
+            else:
+                results.append(_run_one(ident, builder, t, graph))
     return results
 
 

@@ -149,8 +149,10 @@ def _in_direction(values, direction):
 
 
 def _closed_form_end(P, direction):
-    """(theta, bound, spread) of the first zero of V_341 or Delta in ``direction``; ``spread`` > 0
-    when it is a double zero of Delta: how far (sqrt of the noise) the data noise can move
+    """(theta, bound, spread, kind) of the first zero of V_341 or Delta in ``direction``.
+
+    ``kind`` is "Delta", (3, 4, 1) or "double" (a double zero of Delta at the V_341 zero);
+    ``spread`` > 0 only for "double": how far (sqrt of the noise) the data noise can move
     the zeros of the other quantities that meet there."""
     v341 = lambda th: P.R * mpmath.sin(th - P.phi)  # noqa: E731  (V_341/|t4|)
     theta_V = _in_direction([P.phi + k * mpmath.pi for k in range(-3, 4)], direction)[0]
@@ -188,6 +190,8 @@ def _bisect(f, lo, hi, sign_lo):
 
 
 def _end(P, direction):
+    """(theta, bound, kind) of the end in ``direction``: the closed-form end, or an earlier
+    sign change of V_234 or V_412 (bisected to full precision)."""
     theta_c, bound, spread, kind = _closed_form_end(P, direction)
     # the last sample sits just inside the end: exactly at a flat or fully folded state t2d is
     # a 0/0 (b = c = 0) in the direct geometry

@@ -13,7 +13,7 @@ import sympy as sp
 
 from origami_sym.algebra.evaluate import mpq as _mpq  # noqa: F401  (re-exported for callers)
 from origami_sym.algebra.evaluate import numeric_sign
-from origami_sym.algebra.tower import Elem, Tower
+from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Elem, Tower
 from origami_sym.errors import InexactDesignError, NonConstructibleError
 
 __all__ = ["is_constructible", "numeric_sign", "to_tower"]
@@ -86,7 +86,7 @@ def _sqrt_const(D: Elem, tower: Tower, where) -> Elem:
 def is_constructible(expr) -> bool:
     """Whether an exact real number converts into a quadratic tower within the depth cap."""
     try:
-        to_tower(expr, Tower())
+        to_tower(expr, Tower(MAX_CONSTANT_LEVELS))
     except InexactDesignError:
         return False
     return True

@@ -26,9 +26,11 @@ from origami_sym.errors import TowerDepthError
 
 S = sp.Symbol("s", real=True)
 
-# Each constant square root doubles the degree of every later quantity (the norms down to
-# Q(s) grow ~3-4x per root; eight distinct roots of one design took 100 s). Past this many
-# constant levels the exact tier refuses and numeric commands take the numeric path.
+# Each constant square root of a DESIGN doubles the degree of every later quantity (the norms
+# down to Q(s) grow ~3-4x per root; eight distinct roots of one design took 100 s). Towers that
+# hold a design's entries (Tower(max_constant_levels=MAX_CONSTANT_LEVELS)) refuse more; the
+# exact tier is then unavailable and numeric commands take the numeric path. Roots adjoined
+# later by derived quantities (e.g. moduli of coupled Hessians) are not capped.
 MAX_CONSTANT_LEVELS = 6
 
 
@@ -46,8 +48,9 @@ class Level:
 class Tower:
     """The list of adjoined square roots; elements refer to it by level index."""
 
-    def __init__(self):
+    def __init__(self, max_constant_levels: int | None = None):
         self.levels: list[Level] = []
+        self.max_constant_levels = max_constant_levels
 
     # element constructors -------------------------------------------------
     def rf(self, value: RatFunc) -> "Elem":
@@ -89,11 +92,12 @@ class Tower:
         if root is not None:
             sgn = sign_at(root) if sign_at else 1
             return root if sgn > 0 else -root
-        if kind == "constant" and sum(lv.kind == "constant" for lv in self.levels) >= MAX_CONSTANT_LEVELS:
+        cap = self.max_constant_levels
+        if kind == "constant" and cap is not None and sum(lv.kind == "constant" for lv in self.levels) >= cap:
             raise TowerDepthError(
-                f"the design needs more than {MAX_CONSTANT_LEVELS} distinct square roots of constants "
+                f"the design needs more than {cap} distinct square roots of constants "
                 f"(adjoining sqrt({sp.sstr(D.to_sympy())[:60]})); the exact tower is capped at "
-                f"{MAX_CONSTANT_LEVELS} because its size grows about 4x per root"
+                f"{cap} because its size grows about 4x per root"
             )
         level = Level(name=name, D=D, sign=1, kind=kind)
         self.levels.append(level)

@@ -171,10 +171,10 @@ class Design:
         expr = sp.sympify(expr)
         if self.exact:
             from origami_sym.algebra.numbers import numeric_sign, to_tower
-            from origami_sym.algebra.tower import Tower
+            from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Tower
 
             try:
-                elem = to_tower(expr, Tower())
+                elem = to_tower(expr, Tower(MAX_CONSTANT_LEVELS))
             except InexactDesignError:  # not constructible, or too many roots: 50 digits, relative
                 elem = None
             if elem is not None:

@@ -14,7 +14,7 @@ import mpmath
 import sympy as sp
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
-from origami_sym.algebra.tower import Tower
+from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Tower
 from origami_sym.errors import DesignError
 
 
@@ -23,7 +23,7 @@ def canonical(expr):
     expr = sp.sympify(expr)
     if expr.has(sp.Float):
         return expr
-    return sp.expand(to_tower(expr, Tower()).to_sympy())
+    return sp.expand(to_tower(expr, Tower(MAX_CONSTANT_LEVELS)).to_sympy())
 
 
 def _dot(a, b):
@@ -37,7 +37,7 @@ def _cross(a, b):
 def to_bravais_frame(t_r):
     """The four vectors rotated by the rotation Q of the module docstring."""
     """(Exact constructible entries only; see :func:`rotate_numeric` for the others.)"""
-    T = Tower()
+    T = Tower(MAX_CONSTANT_LEVELS)
     ts = [[to_tower(x, T) for x in t] for t in t_r]
     rotated = _rotate(ts, lambda x: T.sqrt(x, "c", "constant", numeric_sign), lambda x, ref: x.is_zero())
     return tuple(sp.Matrix([sp.expand(x.to_sympy()) for x in t]) for t in rotated)

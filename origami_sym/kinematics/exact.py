@@ -25,7 +25,7 @@ from __future__ import annotations
 from functools import cached_property
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
-from origami_sym.algebra.tower import Tower
+from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Tower
 from origami_sym.designs.design import TRIPLES, Design
 
 
@@ -55,7 +55,7 @@ class ExactMechanism:
     def __init__(self, design: Design):
         design.require_exact("the exact mechanism")
         self.design = design
-        self.tower = T = Tower()
+        self.tower = T = Tower(max_constant_levels=MAX_CONSTANT_LEVELS)
         # Work from the unrotated vertex when the design was placed by to_bravais_frame:
         # the frame rotation Q is absorbed into R0 (then f_k = e_k, since Q u0 || e1).
         vectors = design.source if design.source is not None else design.t_r
@@ -72,6 +72,7 @@ class ExactMechanism:
         self.f2 = cross(self.f3, self.f1)
         self.reference_lattice  # adjoin its constant levels before any theta level
         self._build_dynamic()
+        T.max_constant_levels = None  # the cap is on the design's roots, not on derived quantities
 
     # Appendix A ------------------------------------------------------------------
     def _build_dynamic(self):

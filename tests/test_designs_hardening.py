@@ -228,3 +228,30 @@ def test_algebra_numbers_and_tower_have_no_import_cycle():
 
     assert "origami_sym.algebra.numbers" not in imports("tower")
     assert not {m for m in imports("evaluate") if m.startswith("origami_sym")}
+
+
+@pytest.mark.parametrize("text", ["miura(fold=1/2)", "miura(l=0.5)"])
+def test_generate_accepts_designs_outside_the_exact_tier(text, tmp_path):
+    from origami_sym.cli import main
+    from origami_sym.codegen import load
+
+    assert main(["generate", text, "--name", "outside", "-q", "nu", "-o", str(tmp_path)]) == 0
+    module = load("outside", directory=tmp_path, reload=True)
+    design = parse_design(text)
+    assert abs(float(module.nu(0.2)) - _nu(design, 0.2)) < 1e-12
+    assert abs(module.INTERVAL[0] - float(mechanism_interval(design).theta_minus)) < 1e-12
+
+
+def test_verify_reports_the_exact_tier_not_applicable_with_the_reason():
+    from origami_sym.identities import verify
+
+    design = parse_design("miura(fold=1/2)")
+    from origami_sym.identities.runner import selected
+
+    ident = [i for i in selected() if i.kind == "design"][0]
+    for tier in ("all", "exact"):  # asked for the exact tier only, it still runs the one that applies
+        rows = verify(design, tier=tier, identities=[ident])
+        exact = [r for r in rows if r.tier == "exact"][0]
+        sampled = [r for r in rows if r.tier == "sampled"][0]
+        assert exact.status == "n/a" and "cos(1/2)" in exact.detail
+        assert sampled.status == "proved"

@@ -18,8 +18,8 @@ DESIGN_KEYS = [i.key for i in selected() if i.kind == "design"]
 
 def test_float_design_exact_tier_is_not_applicable_with_the_reason():
     d = parse_design("miura(l=0.5)")
-    results = verify(d, tier="exact", keys=DESIGN_KEYS)
-    assert {r.status for r in results} == {"n/a"}
+    results = [r for r in verify(d, tier="exact", keys=DESIGN_KEYS) if r.tier == "exact"]
+    assert results and {r.status for r in results} == {"n/a"}
     assert len({r.detail for r in results}) == 1
     assert "floating-point" in results[0].detail and "sampled tier" in results[0].detail
     assert all(len(r.detail) < 300 for r in results)  # a reason, not an expression dump

@@ -84,7 +84,8 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
 
     Designs without an exact tier (float or non-constructible entries, see
     :func:`origami_sym.kinematics.tiers.exact_tier_unavailable_reason`) get "n/a" exact results
-    with the reason and a sampled tier on their exact rational stand-in
+    with the reason and, also when only the exact tier was asked for, the sampled tier on their
+    exact rational stand-in
     (:func:`~origami_sym.kinematics.tiers.rationalized`). ``cache=True`` reads and writes exact-tier
     verdicts and graph nodes in the on-disk cache (:mod:`origami_sym.tensors.cache`).
     ``on_result(result)`` is called as each result is ready (progress reports)."""
@@ -95,6 +96,8 @@ def verify(design=None, tier="exact", keys=None, hessians=None, identities=None,
     if tier not in ("exact", "sampled", "all"):
         raise ValueError(f"tier must be exact, sampled or all, got {tier!r}")
     no_exact = exact_tier_unavailable_reason(design) if design is not None else None
+    if no_exact and tier == "exact":  # no tower: say so per identity, and run the tier that applies
+        tiers = ("exact", "sampled")
     graph = None
     if design is not None:
         surrogate = rationalized(design)  # the design itself when the exact tier applies

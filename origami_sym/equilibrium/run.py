@@ -32,19 +32,39 @@ def _model(alpha_s, alpha_f, bending_hessian):
     return BarHingeModel(alpha_s=alpha_s, alpha_f=alpha_f, bending_hessians=H)
 
 
+def _is_fold(design):
+    return isinstance(design, (str, os.PathLike)) and str(design).endswith(".fold")
+
+
 def _design(design):
     from origami_sym.designs.parse import parse_design
 
-    if isinstance(design, str) and design.endswith(".fold"):
+    if _is_fold(design):
         return load_fold(design)
     return parse_design(design) if isinstance(design, str) else design
 
 
 def load_fold(path):
-    """FOLD import (issue 12, item 4) is being written in origami_sym/barhinge/fold.py by another
-    engineer; until it lands a .fold input is refused with this message."""
-    raise SceneError(f"{path}: FOLD import is not available in this build yet (origami_sym.barhinge.fold "
-                     "has only the writer); pass a DESIGN")
+    """A parallelogram pattern saved by any tool (quadrilateral faces, or triangulated quads with
+    "F" diagonals), its grid topology checked and labelled as in Fig:oridom
+    (:func:`origami_sym.barhinge.fold.read_fold`); relaxed from its reference frame."""
+    from origami_sym.barhinge.fold import read_fold
+
+    return read_fold(path)
+
+
+def _nu_reference(pattern):
+    """nu at theta = 0 of the pattern's own vertex, or None when its creases are not a valid
+    design in the Bravais frame (a FOLD file from another tool may be placed anyhow)."""
+    from origami_sym.designs.design import Design
+    from origami_sym.errors import OrigamiSymError
+    from origami_sym.kinematics.numeric import NumericMechanism
+
+    try:
+        d = Design.from_vectors(*[[float(x) for x in t] for t in pattern.t_r], label="fold")
+        return float(NumericMechanism(d).state(0.0).nu)
+    except OrigamiSymError:
+        return None
 
 
 def _prepare_out(out):
@@ -77,22 +97,29 @@ def _scene_pattern(design, ell, cells):
 
 
 def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep):
+    """One relaxation; ``design`` is a Design (pattern at l = 2^-level) or a FOLD pattern."""
     from origami_sym.equilibrium.assembly import System
     from origami_sym.equilibrium.solve import relax
     from origami_sym.equilibrium.surface import effective_surface
     from origami_sym.kinematics.numeric import NumericMechanism
 
-    ell = 2.0 ** -level
-    pattern = _scene_pattern(design, ell, cells)
+    from origami_sym.barhinge.fold import FoldPattern
+
+    if isinstance(design, FoldPattern):
+        pattern = design.pattern
+        ell = pattern.ell
+    else:
+        ell = 2.0 ** -level
+        pattern = _scene_pattern(design, ell, cells)
     x = pattern.reference()
     clamps, forces = plan.build(pattern, x)
     system = System(pattern, model, fold_convention=fold_convention)
     y, summary = relax(system, x, clamps, forces=forces, load_steps=plan.load_steps, options=options)
     surf = effective_surface(pattern, x, y)
     arrays = surf.pop("arrays") if surf is not None else None
-    state = NumericMechanism(design).state(0.0)
+    nu = _nu_reference(pattern) if isinstance(design, FoldPattern) else float(NumericMechanism(design).state(0.0).nu)
     row = {"ell": ell, "level": level, **summary, "clamps": [c.label for c in clamps], "effective_surface": surf,
-           "nu_reference": float(state.nu), "signGC_bend_expected": int(np.sign(state.nu)),
+           "nu_reference": nu, "signGC_bend_expected": None if nu is None else int(np.sign(nu)),
            "signGC_twist_expected": -1}
     if keep:
         row["arrays"] = {"pattern": pattern, "x": x, "initial": x, "relaxed": y,
@@ -103,7 +130,8 @@ def _loaded_level(design, plan, level, model, cells, fold_convention, options, k
 def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alpha_s=-3.0, alpha_f=1.0,
               bending_hessian=None, fold_convention="both", cells=None, load_steps=None, gtol=1e-10,
               max_iter=60, solver="superlu", out=None, keep=False):
-    """Relax ``design`` (DESIGN text or a Design) in ``scene`` for l = 2^-K, K in ``levels``.
+    """Relax ``design`` (DESIGN text, a Design, or a FOLD file of a parallelogram pattern) in
+    ``scene`` for l = 2^-K, K in ``levels`` (a FOLD pattern is relaxed once, at its own l).
 
     ``bending_hessian``: (H11, H12, H22) for all panels (default identity); ``fold_convention``:
     "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.equilibrium.assembly`);
@@ -139,7 +167,11 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     if mode not in MODES:
         raise SceneError(f"unknown mode {mode!r}; modes are {', '.join(MODES)}")
     out = _prepare_out(out)
+    if _is_fold(design) and scene_name == "recovery":
+        raise SceneError("a FOLD pattern carries no soft mode to recover: use --scene bend, twist or a scene file")
     d = _design(design)
+    if _is_fold(design):
+        levels = [None]
     model = _model(alpha_s, alpha_f, bending_hessian)
     options = NewtonOptions(gtol=gtol, max_iter=max_iter, solver=solver)
     model_info = {"alpha_s": model.alpha_s, "alpha_b": model.alpha_b, "alpha_f": model.alpha_f,

@@ -98,12 +98,11 @@ def _scene_pattern(design, ell, cells):
 
 def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep):
     """One relaxation; ``design`` is a Design (pattern at l = 2^-level) or a FOLD pattern."""
+    from origami_sym.barhinge.fold import FoldPattern
     from origami_sym.equilibrium.assembly import System
     from origami_sym.equilibrium.solve import relax
     from origami_sym.equilibrium.surface import effective_surface
     from origami_sym.kinematics.numeric import NumericMechanism
-
-    from origami_sym.barhinge.fold import FoldPattern
 
     if isinstance(design, FoldPattern):
         pattern = design.pattern

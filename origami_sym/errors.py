@@ -39,3 +39,8 @@ class IntervalError(OrigamiSymError, ValueError):
 class BarHingeError(OrigamiSymError, ValueError):
     """Bad input to the bar-and-hinge model or the recovery construction (cell size, fields,
     exponents, vertex arrays); the message names the quantity and its value."""
+
+
+class PlateError(OrigamiSymError, ValueError):
+    """Bad input to the effective plate solver (mesh, scene, penalties), or a load that drives
+    theta out of the mechanism interval; the message names the quantity and its value."""

@@ -122,12 +122,12 @@ class Discretization:
 
     def _residual(self, g, model):
         r = np.empty(self.N)
+        force = model.body_force
         for i in range(3):
-            kw = {f"c{k}": g[s] for k, s in enumerate(y_slots(i))}
-            if model.body_force is not None:  # the work of loads, - int f . y: - f_i on the test value
-                kw["f"] = model.body_force[i] + 0 * self.dx
-            r[self.y_block(i)] = _linear(Y_OPS, model.body_force is not None).assemble(self.by, **kw)
-        r[self.p_block] = _linear(P_OPS, False).assemble(self.bp, **{f"c{k}": g[s] for k, s in enumerate(P_SLOTS)})
+            coef = g[list(y_slots(i))]
+            f = None if force is None else force[i] + 0 * self.dx  # work of loads: - int f . y
+            r[self.y_block(i)] = _linear(Y_OPS, coef, f).assemble(self.by)
+        r[self.p_block] = _linear(P_OPS, g[list(P_SLOTS)], None).assemble(self.bp)
         return r
 
     def _tangent(self, H):
@@ -138,32 +138,33 @@ class Discretization:
                 if Jn < I:
                     blocks[I][Jn] = blocks[Jn][I].T
                     continue
-                kw = {f"h{a}{b}": H[sa, sb] for a, sa in enumerate(vslots) for b, sb in enumerate(uslots)}
-                blocks[I][Jn] = _bilinear(vops, uops).assemble(bu, bv, **kw)
+                Hb = H[np.ix_(vslots, uslots)]
+                blocks[I][Jn] = _bilinear(vops, uops, Hb).assemble(bu, bv)
         return sps.bmat(blocks, format="csr")
 
 
-def _linear(ops, with_force):
+# The pointwise coefficients reach the forms by closure, as plain arrays (skfem would wrap keyword
+# fields into DiscreteFields, whose arithmetic costs more than the products themselves).
+def _ops(field, names):
+    return np.stack([_op(field, n) for n in names])
+
+
+def _linear(ops, coef, force):
     import skfem
 
     @skfem.LinearForm
     def lin(v, w):
-        out = sum(w[f"c{k}"] * _op(v, name) for k, name in enumerate(ops))
-        return out - w["f"] * v.value if with_force else out
+        out = np.einsum("a...,a...->...", coef, _ops(v, ops))
+        return out - force * v.value if force is not None else out
 
     return lin
 
 
-def _bilinear(vops, uops):
+def _bilinear(vops, uops, Hb):
     import skfem
 
     @skfem.BilinearForm
     def bil(u, v, w):
-        out = 0.0
-        for a, na in enumerate(vops):
-            va = _op(v, na)
-            for b, nb in enumerate(uops):
-                out = out + w[f"h{a}{b}"] * va * _op(u, nb)
-        return out
+        return np.einsum("a...,ab...,b...->...", _ops(v, vops), Hb, _ops(u, uops), optimize=False)
 
     return bil

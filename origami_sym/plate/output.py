@@ -41,11 +41,11 @@ def vertex_fields(res):
     II = second_form(F, H)
     I = np.einsum("ian,ibn->abn", F, F)
     K = (II[0, 0] * II[1, 1] - II[0, 1] ** 2) / (I[0, 0] * I[1, 1] - I[0, 1] ** 2)
-    _, G, cpl = model.moduli.theta_jets(theta)
-    metric = np.sqrt(np.sum((I - G[0]) ** 2, axis=(0, 1)))
+    _, G, cpl = model.moduli.theta_values(theta)
+    metric = np.sqrt(np.sum((I - G) ** 2, axis=(0, 1)))
     a1, a2, b1, b2 = model.lattice
     u0, v0 = np.array([a1, a2]), np.array([b1, b2])
-    coupling = cpl[0, 0] * np.einsum("a,abn,b->n", u0, II, u0) + cpl[0, 1] * np.einsum("a,abn,b->n", v0, II, v0)
+    coupling = cpl[0] * np.einsum("a,abn,b->n", u0, II, u0) + cpl[1] * np.einsum("a,abn,b->n", v0, II, v0)
     return {"x": disc.pmesh.mesh.p.copy(), "y_eff": y, "theta": theta, "gauss_curvature": K,
             "metric_residual": metric, "coupling_residual": coupling}
 
@@ -58,16 +58,16 @@ def constraint_residuals(res):
     Hs = J[6:15].reshape(3, 3, *J.shape[1:])
     H = np.stack([np.stack([Hs[:, 0], Hs[:, 1]], 1), np.stack([Hs[:, 1], Hs[:, 2]], 1)], 2)  # (3, 2, 2, ...)
     theta = model.moduli.theta_of_phi(J[15])[0]
-    _, G, cpl = model.moduli.theta_jets(theta)
+    _, G, cpl = model.moduli.theta_values(theta)
     I = np.einsum("ia...,ib...->ab...", F, F)
     N = np.cross(F[:, 0], F[:, 1], axis=0)
     n = N / np.linalg.norm(N, axis=0)
     II = np.einsum("i...,iab...->ab...", n, H)
-    metric = np.sqrt(np.sum((I - G[0]) ** 2, axis=(0, 1)))
+    metric = np.sqrt(np.sum((I - G) ** 2, axis=(0, 1)))
     a1, a2, b1, b2 = model.lattice
     u0, v0 = np.array([a1, a2]), np.array([b1, b2])
-    coupling = (cpl[0, 0] * np.einsum("a,ab...,b->...", u0, II, u0)
-                + cpl[0, 1] * np.einsum("a,ab...,b->...", v0, II, v0))
+    coupling = (cpl[0] * np.einsum("a,ab...,b->...", u0, II, u0)
+                + cpl[1] * np.einsum("a,ab...,b->...", v0, II, v0))
     dx = disc.dx
     return {"metric_max": float(np.max(metric)), "metric_l2": float(np.sqrt(np.sum(metric ** 2 * dx))),
             "coupling_max": float(np.max(np.abs(coupling))),

@@ -123,7 +123,7 @@ def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=
 
     disc = Discretization(pm)
     if eta is None:
-        KK0 = moduli.theta_jets(np.array(0.0))[0][0]
+        KK0 = moduli.theta_values(np.array(0.0))[0]
         eta = float(np.max(np.linalg.eigvalsh(KK0))) if regularization == "simple" else 0.0
     model = PlateModel(moduli, lattice, 1.0 / delta, 1.0 / delta_c, regularization, float(eta),
                        None if sc.body_force is None else np.asarray(sc.body_force, dtype=float).reshape(3, 1, 1))

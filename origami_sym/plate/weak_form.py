@@ -124,8 +124,8 @@ def _source(regularizations=REGULARIZATIONS):
         lines += [f"    {Csym[(k, o)]} = C[{k}, {o}]" for k in range(len(COEFFICIENTS)) for o in range(3)]
         lines += [f"    {s} = lattice[{k}]" for k, s in enumerate(lattice)]
         for sym, e in reps:
-            lines.append(f"    {sym} = {pycode(e, fully_qualified_modules=False).replace('math.', '_np.')}")
-        outs = [pycode(e, fully_qualified_modules=False).replace("math.", "_np.") for e in reduced]
+            lines.append(f"    {sym} = {pycode(e, fully_qualified_modules=True).replace('math.', '_np.')}")
+        outs = [pycode(e, fully_qualified_modules=True).replace("math.", "_np.") for e in reduced]
         lines.append("    return [")
         lines += [f"        {o}," for o in outs]
         lines.append("    ]")

@@ -76,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_generate_parser(sub)
 
     add_recovery_parser(sub)
+    from origami_sym.plate.command import add_plate_parser
+
+    add_plate_parser(sub)
 
     sh = sub.add_parser("show", help="print the derived closed form of a quantity")
     sh.add_argument("design", metavar="DESIGN")
@@ -118,6 +121,10 @@ def main(argv=None) -> int:
             from origami_sym.surface.cli import cmd_soft_mode
 
             return cmd_soft_mode(args)
+        if args.command == "plate":
+            from origami_sym.plate.command import cmd_plate
+
+            return cmd_plate(args)
     except OrigamiSymError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

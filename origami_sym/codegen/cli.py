@@ -122,6 +122,16 @@ def cmd_generate(args) -> int:
             else:
                 path = generator.write(module, directory)
                 print(f"wrote {path} ({len(module.source.encode())} bytes, {len(spec.quantities)} quantities)")
+        if not args.designs:  # the plate's weak-form kernel rides along with the bundled modules
+            from origami_sym.plate import kernel_codegen
+
+            if args.check:
+                d = kernel_codegen.diff(directory)
+                stale += bool(d)
+                sys.stdout.write(d)
+                print(f"{'STALE' if d else 'ok   '} {directory / kernel_codegen.FILENAME}")
+            else:
+                print(f"wrote {kernel_codegen.write(directory)}")
         if args.check and stale:
             print(f"{stale} generated module(s) stale: run `origami-sym generate` (or python -m origami_sym.codegen)"
                   " and commit the result", file=sys.stderr)

@@ -112,6 +112,9 @@ class Discretization:
         if model.body_force is not None:
             f = model.body_force
             work = float(sum(np.sum(f[i] * ys[i].value * self.dx) for i in range(3)))
+        if model.jet_load is not None:  # a load on the whole jet: - int g* . J (manufactured solutions)
+            work += float(np.sum(np.einsum("a...,a...->...", model.jet_load, J) * self.dx))
+            g = g - model.jet_load
         energy = {"plate": ints[0], "penalty_metric": ints[1], "penalty_coupling": ints[2], "loads": -work,
                   "total": ints[0] + ints[1] + ints[2] - work}
         if need == 0:

@@ -31,6 +31,7 @@ class PlateModel:
     regularization: str = "plate"
     eta: float = 0.0
     body_force: np.ndarray | None = None
+    jet_load: np.ndarray | None = None  # (18, elements, points): work - int g* . J (manufactured solutions)
 
 
 @dataclass

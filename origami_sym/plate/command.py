@@ -1,0 +1,60 @@
+"""``origami-sym plate DESIGN --scene bend|twist|stretch|recovery|FILE.toml --mesh N --out DIR --json``.
+
+Argument parsing and printing only; the work is :func:`origami_sym.plate.solve.solve_plate`.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+
+def add_plate_parser(subparsers):
+    p = subparsers.add_parser("plate", help="solve the effective plate (eq:finalEnergyForm) under a load case")
+    p.add_argument("design", metavar="DESIGN")
+    p.add_argument("--scene", default="bend", metavar="bend|twist|stretch|recovery|FILE.toml")
+    p.add_argument("--angle", type=float, default=None,
+                   help="bend / twist angle (radians; default 0.3) or stretch strain (default 0.02)")
+    p.add_argument("--mode", choices=("bend", "twist", "mixed"), default="bend",
+                   help="--scene recovery: the Appendix C soft mode imposed on the boundary")
+    p.add_argument("--mesh", type=int, default=4, metavar="N", help="N x N cells of two triangles (default 4)")
+    p.add_argument("--mesh-kind", choices=("parallelogram", "rectangle", "disk"), default="parallelogram")
+    p.add_argument("--size", type=float, nargs=2, default=None, metavar=("L1", "L2"),
+                   help="domain eta in [0, L1] x [0, L2] in units of u0~, v0~ (default 4 4)")
+    p.add_argument("--delta", type=float, default=1e-4, help="metric penalty 1/delta (default 1e-4)")
+    p.add_argument("--delta-coupling", type=float, default=None, help="coupling penalty (default: --delta)")
+    p.add_argument("--regularization", choices=("plate", "simple"), default="plate")
+    p.add_argument("--load-steps", type=int, default=None)
+    p.add_argument("--out", default=None, metavar="DIR", help="write DIR/plate.vtu, plate.json, plate.png")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    return p
+
+
+def cmd_plate(args) -> int:
+    from origami_sym.plate.output import summary, write_outputs
+    from origami_sym.plate.solve import solve_plate
+
+    res = solve_plate(args.design, args.scene, args.mesh, angle=args.angle, mode=args.mode, delta=args.delta,
+                      delta_coupling=args.delta_coupling, regularization=args.regularization,
+                      mesh_kind=args.mesh_kind, size=args.size, load_steps=args.load_steps)
+    out = summary(res)
+    if args.out:
+        out["files"] = [str(p) for p in write_outputs(res, args.out)]
+    if args.json:
+        print(json.dumps(out, indent=2, sort_keys=True))
+    else:
+        e = out["energy"]
+        print(f"plate {out['design']} scene {res.scene.kind}: converged {out['converged']} in "
+              f"{out['newton_iterations']} Newton iterations, {out['dofs']} dofs")
+        print(f"  energy: plate {e['plate']:.6g}, penalty_metric {e['penalty_metric']:.3g}, "
+              f"penalty_coupling {e['penalty_coupling']:.3g}, loads {e['loads']:.3g}")
+        cr = out["constraint_residuals"]
+        print(f"  constraint residuals: metric max {cr['metric_max']:.3g}, coupling max {cr['coupling_max']:.3g}")
+        if "E_eff" in out:
+            print(f"  soft mode E_eff {out['E_eff']:.6g}")
+        for f in out.get("files", []):
+            print(f"  wrote {f}")
+    return 0 if res.converged else 1
+
+
+__all__ = ["add_plate_parser", "cmd_plate"]

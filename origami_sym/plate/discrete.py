@@ -36,7 +36,7 @@ P_SLOTS = (15, 16, 17)
 
 def _op(field, name):
     if name == "v":
-        return field.value
+        return np.asarray(field)  # the field is its value (skfem >= 8); .value is deprecated
     if name == "g0":
         return field.grad[0]
     if name == "g1":
@@ -111,7 +111,7 @@ class Discretization:
         work = 0.0
         if model.body_force is not None:
             f = model.body_force
-            work = float(sum(np.sum(f[i] * ys[i].value * self.dx) for i in range(3)))
+            work = float(sum(np.sum(f[i] * np.asarray(ys[i]) * self.dx) for i in range(3)))
         if model.jet_load is not None:  # a load on the whole jet: - int g* . J (manufactured solutions)
             work += float(np.sum(np.einsum("a...,a...->...", model.jet_load, J) * self.dx))
             g = g - model.jet_load
@@ -158,7 +158,7 @@ def _linear(ops, coef, force):
     @skfem.LinearForm
     def lin(v, w):
         out = np.einsum("a...,a...->...", coef, _ops(v, ops))
-        return out - force * v.value if force is not None else out
+        return out - force * np.asarray(v) if force is not None else out
 
     return lin
 

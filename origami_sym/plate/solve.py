@@ -4,7 +4,8 @@ One call: design, scene (bend | twist | stretch | recovery | a TOML file | a Sce
 resolution, penalties. The boundary motion is applied in ``load_steps`` equal increments; at each
 step Newton's method (scikit-fem assembly, SuperLU on the free dofs, an Armijo backtracking line
 search on the total energy, a diagonal shift when the tangent is not positive on the direction)
-runs to ||r_free|| <= tol (1 + ||r_free at the step's start||). See docs/plate/model.md.
+runs to ||r_free|| <= tol (1 + ||r_free at the step's start||), or until a full step is at the
+round-off level of U (|d|_inf <= 1e-12 max(1, |U|_inf)). See docs/plate/model.md.
 """
 
 from __future__ import annotations
@@ -247,6 +248,10 @@ def _newton(disc, model, U, free, tol, max_iter):
         U = trial
         energy, r, K, _ = disc.evaluate(U, model)
         hist.append(float(np.linalg.norm(r[free])))
+        # the residual floor (round-off of the 1/delta-weighted assembly) grows with refinement: a
+        # full Newton step at the round-off level of U also ends the iteration
+        if alpha == 1.0 and np.max(np.abs(d)) <= 1e-12 * max(1.0, float(np.max(np.abs(U)))):
+            break
     return U, energy, it, hist, True
 
 

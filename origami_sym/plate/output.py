@@ -147,20 +147,31 @@ def plot(res, path):
 
     f = res.fields
     m = res.pmesh.mesh
-    y, K, th = f["y_eff"], f["gauss_curvature"], f["theta"]
+    K, th = f["gauss_curvature"], f["theta"]
+    # the surface drawn on a 3x refined triangulation (the Argyris field evaluated there), coloured by
+    # K interpolated linearly from the vertices (where K is exact)
+    fine = m.refined(2)
+    disc = res.disc
+    P = disc.by.probes(fine.p)
+    y = np.stack([P @ res.U[disc.y_block(i)] for i in range(3)])
+    from matplotlib.tri import LinearTriInterpolator, Triangulation
+
+    Kf = np.asarray(LinearTriInterpolator(Triangulation(m.p[0], m.p[1], m.t.T), K)(fine.p[0], fine.p[1]))
     fig = plt.figure(figsize=(11, 4.6))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    tri = m.t.T
+    tri = fine.t.T
     kmax = float(np.max(np.abs(K))) or 1.0
     norm = colors.TwoSlopeNorm(vmin=-kmax, vcenter=0.0, vmax=kmax)
-    surf = ax.plot_trisurf(y[0], y[1], y[2], triangles=tri, cmap="coolwarm", norm=norm, linewidth=0.1,
-                           edgecolor="k", antialiased=True)
-    surf.set_array(K[tri].mean(axis=1))
-    ax.set_box_aspect((np.ptp(y[0]) or 1, np.ptp(y[1]) or 1, max(np.ptp(y[2]), 0.05 * np.ptp(y[0]))))
+    surf = ax.plot_trisurf(y[0], y[1], y[2], triangles=tri, cmap="coolwarm", norm=norm, linewidth=0.0,
+                           antialiased=True, shade=True)
+    surf.set_array(Kf[tri].mean(axis=1))
+    span = max(np.ptp(y[0]), np.ptp(y[1]))
+    ax.set_box_aspect((np.ptp(y[0]) or 1, np.ptp(y[1]) or 1, max(np.ptp(y[2]), 0.25 * span)))
+    ax.set_zticks(np.round(np.linspace(y[2].min(), y[2].max(), 3), 2))
     ax.set_title(f"y_eff, coloured by Gauss curvature ({res.scene.kind})")
     fig.colorbar(surf, ax=ax, shrink=0.6, label="K")
     ax2 = fig.add_subplot(1, 2, 2)
-    tc = ax2.tripcolor(m.p[0], m.p[1], tri, th, shading="gouraud", cmap="viridis")
+    tc = ax2.tripcolor(m.p[0], m.p[1], m.t.T, th, shading="gouraud", cmap="viridis")
     ax2.set_aspect("equal")
     ax2.set_title("theta on the reference domain")
     ax2.set_xlabel("x1")

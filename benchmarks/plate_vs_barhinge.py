@@ -1,0 +1,143 @@
+"""The plate model against the bar-and-hinge solver on the same load cases (issue 13, items 4 and 6).
+
+    PYTHONPATH=. python3 benchmarks/plate_vs_barhinge.py [--rerun-relax]
+
+Load cases: relax's committed scenes (docs/relax/scenes/<design>_<scene>/table.json: l = 2^-3,
+31 x 31 cells, bend by 0.5, twist by 0.4, alpha_s = -3, alpha_f = 1, identity Hessians). The plate
+solves the same boundary motion (clamped left/right sides, arc end / rotations about u0) on the
+domain the pattern covers, eta in [0, 31 l]^2, at mesh 4 and 6 and two penalties: delta = l
+(1/delta ~ the bar-and-hinge stretching-to-bending stiffness ratio l^(alpha_s + 2) = 1/l at
+alpha_s = -3, up to an O(1) factor we do not fit) and delta = 1e-4 (nearly inextensible).
+
+Compared (statistics over the cells / vertices two or more cells from the border, as relax):
+the total energies, the Gauss-curvature median and the fraction K < 0, the normal curvatures
+k_u, k_v along u0, v0. ``--rerun-relax`` re-solves the Miura twist with relax (keep=True) to time it
+on this machine and to measure max |Y_cell - y_eff(x_cell)| (cell-averaged bar-and-hinge surface
+against the plate, displacements, same clamps so no alignment). Writes
+benchmarks/results/plate_vs_barhinge.json and prints Markdown tables (docs/plate/validation.md).
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+
+from origami_sym.plate.output import second_form
+from origami_sym.plate.solve import solve_plate
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results"
+DESIGNS = {"miura": "miura()", "eggbox": "eggbox()",
+           "generic": "vectors(t1=[1,-1/2,0],t2=[1/3,1,1/2],t3=[-1,-1/2,0],t4=[0,-1,1/2])"}
+SCENES = {"bend": 0.5, "twist": 0.4}
+ELL, CELLS = 0.125, 31
+
+
+def plate_stats(res, ell=ELL, cells=CELLS):
+    f = res.fields
+    pm = res.pmesh
+    eta = pm.eta(f["x"])
+    L = cells * ell
+    inner = np.all((eta >= 2 * ell - 1e-12) & (eta <= L - 2 * ell + 1e-12), axis=0)
+    disc = res.disc
+    from origami_sym.plate.output import _vertex_jet
+
+    _, F, H, _ = _vertex_jet(disc, res.U)
+    II = second_form(F, H)
+    I = np.einsum("ian,ibn->abn", F, F)
+    u0, v0 = pm.U[:, 0], pm.U[:, 1]
+    q = lambda A, p: np.einsum("a,abn,b->n", p, A, p)  # noqa: E731
+    k_u, k_v = q(II, u0) / q(I, u0), q(II, v0) / q(I, v0)
+    K = f["gauss_curvature"][inner]
+    return {"K_median": float(np.median(K)), "K_fraction_negative": float(np.mean(K < 0)),
+            "k_u_median": float(np.median(k_u[inner])), "k_v_median": float(np.median(k_v[inner])),
+            "vertices_used": int(inner.sum())}
+
+
+def relax_table(design, scene):
+    path = ROOT / "docs" / "relax" / "scenes" / f"{design}_{scene}" / "table.json"
+    if not path.exists():
+        return None
+    lv = json.loads(path.read_text())["levels"][0]
+    es = lv["effective_surface"]
+    return {"E": lv["E_final"], "seconds": lv["seconds"], "vertices": lv["vertices"], "iterations": lv["iterations"],
+            "K_median": es["gauss_curvature_median"], "K_fraction_negative": es["gauss_curvature_fraction_negative"],
+            "k_u_median": es["k_u_median"], "k_v_median": es["k_v_median"], "ell": lv["ell"]}
+
+
+def plate_case(design, scene, mesh, delta):
+    tracemalloc.start()
+    t = time.perf_counter()
+    try:
+        r = solve_plate(DESIGNS[design], scene, mesh=mesh, angle=SCENES[scene], delta=delta,
+                        size=(CELLS * ELL, CELLS * ELL), load_steps=5)
+    except Exception as exc:  # noqa: BLE001 - a refusal (theta out of the interval) is a result here
+        tracemalloc.stop()
+        return {"error": str(exc)}
+    seconds = time.perf_counter() - t
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    e = r.energy
+    return {"converged": r.converged, "newton": r.newton_iterations, "dofs": r.dofs, "seconds": seconds,
+            "peak_MB": peak / 2 ** 20, "E": {"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"],
+                                            "total": e["total"]},
+            "theta_range": [float(r.fields["theta"].min()), float(r.fields["theta"].max())], **plate_stats(r)}, r
+
+
+def distance_miura_twist(plate_result):
+    """Re-solve the Miura twist with relax (keep=True): seconds, and max |Y_cell - y_eff(x_cell)|."""
+    from origami_sym.relax import run_relax
+    from origami_sym.relax.surface import cell_average
+
+    t = time.perf_counter()
+    out = run_relax(DESIGNS["miura"], "twist", angle=SCENES["twist"], levels=(3,), keep=True)
+    seconds = time.perf_counter() - t
+    lv = out["levels"][0]
+    arr = lv["arrays"]
+    pattern, x, y = arr["pattern"], arr["x"], arr["y"]
+    X, Y = cell_average(pattern, x), cell_average(pattern, y)
+    origin = X[0, 0, :2] - 0.5 * ELL * (plate_result.pmesh.U[:, 0] + plate_result.pmesh.U[:, 1])
+    pts = (X[..., :2] - origin).reshape(-1, 2).T
+    disc = plate_result.disc
+    P = disc.by.probes(pts)
+    yp = np.stack([P @ plate_result.U[disc.y_block(i)] for i in range(3)])
+    disp_plate = yp - np.vstack([pts, np.zeros(pts.shape[1])])
+    disp_bh = (Y - X).reshape(-1, 3).T
+    d = np.linalg.norm(disp_plate - disp_bh, axis=0)
+    return {"relax_seconds": seconds, "max_distance": float(d.max()), "median_distance": float(np.median(d)),
+            "max_displacement": float(np.linalg.norm(disp_bh, axis=0).max())}
+
+
+def main(argv):
+    rows = []
+    keep = None
+    for design in DESIGNS:
+        for scene in SCENES:
+            ref = relax_table(design, scene)
+            for delta in (ELL, 1e-4):
+                for mesh in (4, 6):
+                    res = plate_case(design, scene, mesh, delta)
+                    row = {"design": design, "scene": scene, "delta": delta, "mesh": mesh, "relax": ref}
+                    if isinstance(res, tuple):
+                        row["plate"] = res[0]
+                        if (design, scene, delta, mesh) == ("miura", "twist", ELL, 6):
+                            keep = res[1]
+                    else:
+                        row["plate"] = res
+                    rows.append(row)
+                    print(json.dumps(row, default=float), flush=True)
+    out = {"rows": rows}
+    if "--rerun-relax" in argv and keep is not None:
+        out["miura_twist_distance"] = distance_miura_twist(keep)
+        print(out["miura_twist_distance"], flush=True)
+    OUT.mkdir(exist_ok=True)
+    (OUT / "plate_vs_barhinge.json").write_text(json.dumps(out, indent=1, sort_keys=True, default=float) + "\n")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -76,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_generate_parser(sub)
 
     add_recovery_parser(sub)
+    from origami_sym.relax.command import add_relax_parser
+
+    add_relax_parser(sub)
     from origami_sym.plate.command import add_plate_parser
 
     add_plate_parser(sub)
@@ -117,6 +120,10 @@ def main(argv=None) -> int:
             from origami_sym.barhinge.cli import cmd_recovery
 
             return cmd_recovery(args)
+        if args.command == "relax":
+            from origami_sym.relax.command import cmd_relax
+
+            return cmd_relax(args)
         if args.command == "soft-mode":
             from origami_sym.surface.cli import cmd_soft_mode
 

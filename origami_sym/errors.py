@@ -44,3 +44,8 @@ class BarHingeError(OrigamiSymError, ValueError):
 class PlateError(OrigamiSymError, ValueError):
     """Bad input to the effective plate solver (mesh, scene, penalties), or a load that drives
     theta out of the mechanism interval; the message names the quantity and its value."""
+
+
+class SceneError(BarHingeError):
+    """A bad relaxation scene (boundary conditions, loads, scene file); the message names the key,
+    side or value that is wrong."""

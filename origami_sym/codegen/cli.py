@@ -122,16 +122,21 @@ def cmd_generate(args) -> int:
             else:
                 path = generator.write(module, directory)
                 print(f"wrote {path} ({len(module.source.encode())} bytes, {len(spec.quantities)} quantities)")
-        if not args.designs:  # the plate's weak-form kernel rides along with the bundled modules
-            from origami_sym.plate import kernel_codegen
+        from origami_sym.barhinge import kernels_codegen
+        from origami_sym.plate import kernel_codegen
 
-            if args.check:
-                d = kernel_codegen.diff(directory)
-                stale += bool(d)
-                sys.stdout.write(d)
-                print(f"{'STALE' if d else 'ok   '} {directory / kernel_codegen.FILENAME}")
-            else:
-                print(f"wrote {kernel_codegen.write(directory)}")
+        # the bar-and-hinge element kernels and the plate's weak-form kernel ride along with the
+        # bundled modules: always in the repository's generated/, elsewhere only where a copy exists
+        for extra in (kernels_codegen, kernel_codegen):
+            if not args.designs and (directory.resolve() == default_output_dir().resolve()
+                                     or (directory / extra.FILENAME).exists()):
+                if args.check:
+                    d = extra.diff(directory)
+                    stale += bool(d)
+                    sys.stdout.write(d)
+                    print(f"{'STALE' if d else 'ok   '} {directory / extra.FILENAME}")
+                else:
+                    print(f"wrote {extra.write(directory)}")
         if args.check and stale:
             print(f"{stale} generated module(s) stale: run `origami-sym generate` (or python -m origami_sym.codegen)"
                   " and commit the result", file=sys.stderr)

@@ -273,3 +273,30 @@ def test_cli_json_and_vtu(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "origami_sym.cli", "plate", MIURA, "--mesh", "0"],
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and bad.stderr.startswith("error: ") and bad.stderr.count("\n") == 1
+
+
+# -- against the bar-and-hinge solver (coarse version of docs/plate/validation.md) -------------------
+def test_eggbox_twist_against_bar_and_hinge_at_l_quarter():
+    """Eggbox, twist by 0.4 (sides rotated -0.2 / +0.2 about u0), l = 2^-2 (15 x 15 cells; relax) and
+    the plate on the domain the pattern covers (eta in [0, 3.75]^2, N = 3, delta = l). Bands (stated
+    from the measurement, docs/plate/validation.md): both K < 0 in >= 90 % of the interior
+    (eq:signGC, pure twist), the Gauss-curvature medians within a factor 1.5 of each other
+    (measured 1.10), the plate's total energy 1 - 4 times the bar-and-hinge energy (measured 2.6:
+    the relaxed plate is stiffer at this l)."""
+    import sys as _sys
+
+    from origami_sym.relax import run_relax
+
+    _sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1] / "benchmarks"))
+    from plate_vs_barhinge import plate_stats
+
+    lv = run_relax("eggbox()", "twist", angle=0.4, levels=(2,))["levels"][0]
+    es = lv["effective_surface"]
+    r = solve_plate("eggbox()", "twist", mesh=3, angle=0.4, delta=0.25, size=(3.75, 3.75), load_steps=4)
+    st = plate_stats(r, ell=0.25, cells=15)
+    assert lv["converged"] and r.converged
+    assert es["gauss_curvature_fraction_negative"] >= 0.9 and st["K_fraction_negative"] >= 0.9
+    ratio_K = st["K_median"] / es["gauss_curvature_median"]
+    assert 1 / 1.5 < ratio_K < 1.5, ratio_K
+    ratio_E = r.energy["total"] / lv["E_final"]["total"]
+    assert 1.0 < ratio_E < 4.0, ratio_E

@@ -11,7 +11,7 @@ alpha_s = -3, up to an O(1) factor we do not fit) and delta = 1e-4 (nearly inext
 
 Compared (statistics over the cells / vertices two or more cells from the border, as relax):
 the total energies, the Gauss-curvature median and the fraction K < 0, the normal curvatures
-k_u, k_v along u0, v0. ``--rerun-relax`` re-solves the Miura twist with relax (keep=True) to time it
+k_u, k_v along u0, v0. ``--rerun-relax`` re-solves the Eggbox twist with relax (keep=True) to time it
 on this machine and to measure max |Y_cell - y_eff(x_cell)| (cell-averaged bar-and-hinge surface
 against the plate, displacements, same clamps so no alignment). Writes
 benchmarks/results/plate_vs_barhinge.json and prints Markdown tables (docs/plate/validation.md).
@@ -36,6 +36,7 @@ DESIGNS = {"miura": "miura()", "eggbox": "eggbox()",
            "generic": "vectors(t1=[1,-1/2,0],t2=[1/3,1,1/2],t3=[-1,-1/2,0],t4=[0,-1,1/2])"}
 SCENES = {"bend": 0.5, "twist": 0.4}
 ELL, CELLS = 0.125, 31
+MESHES = (4,)  # one mesh (machine time); its discretization error is not separated here
 
 
 def plate_stats(res, ell=ELL, cells=CELLS):
@@ -63,43 +64,50 @@ def relax_table(design, scene):
     path = ROOT / "docs" / "relax" / "scenes" / f"{design}_{scene}" / "table.json"
     if not path.exists():
         return None
-    lv = json.loads(path.read_text())["levels"][0]
+    return summarize_relax(json.loads(path.read_text()))
+
+
+def summarize_relax(table):
+    lv = table["levels"][0]
     es = lv["effective_surface"]
     return {"E": lv["E_final"], "seconds": lv["seconds"], "vertices": lv["vertices"], "iterations": lv["iterations"],
             "K_median": es["gauss_curvature_median"], "K_fraction_negative": es["gauss_curvature_fraction_negative"],
             "k_u_median": es["k_u_median"], "k_v_median": es["k_v_median"], "ell": lv["ell"]}
 
 
-def plate_case(design, scene, mesh, delta):
-    tracemalloc.start()
+def plate_case(design, scene, mesh, delta, memory=False):
+    if memory:  # tracemalloc slows the many small allocations of the assembly: one case only
+        tracemalloc.start()
     t = time.perf_counter()
     try:
         r = solve_plate(DESIGNS[design], scene, mesh=mesh, angle=SCENES[scene], delta=delta,
                         size=(CELLS * ELL, CELLS * ELL), load_steps=5)
     except Exception as exc:  # noqa: BLE001 - a refusal (theta out of the interval) is a result here
-        tracemalloc.stop()
+        if memory:
+            tracemalloc.stop()
         return {"error": str(exc)}
     seconds = time.perf_counter() - t
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
+    peak = tracemalloc.get_traced_memory()[1] if memory else 0
+    if memory:
+        tracemalloc.stop()
     e = r.energy
     return {"converged": r.converged, "newton": r.newton_iterations, "dofs": r.dofs, "seconds": seconds,
-            "peak_MB": peak / 2 ** 20, "E": {"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"],
+            "peak_MB": peak / 2 ** 20 if memory else None, "E": {"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"],
                                             "total": e["total"]},
             "theta_range": [float(r.fields["theta"].min()), float(r.fields["theta"].max())], **plate_stats(r)}, r
 
 
-def distance_miura_twist(plate_result):
-    """Re-solve the Miura twist with relax (keep=True): seconds, and max |Y_cell - y_eff(x_cell)|."""
+def distance_eggbox_twist(plate_result):
+    """Re-solve the Eggbox twist with relax (keep=True): seconds, and max |Y_cell - y_eff(x_cell)|."""
     from origami_sym.relax import run_relax
     from origami_sym.relax.surface import cell_average
 
     t = time.perf_counter()
-    out = run_relax(DESIGNS["miura"], "twist", angle=SCENES["twist"], levels=(3,), keep=True)
+    out = run_relax(DESIGNS["eggbox"], "twist", angle=SCENES["twist"], levels=(3,), keep=True)
     seconds = time.perf_counter() - t
     lv = out["levels"][0]
     arr = lv["arrays"]
-    pattern, x, y = arr["pattern"], arr["x"], arr["y"]
+    pattern, x, y = arr["pattern"], arr["x"], arr["relaxed"]
     X, Y = cell_average(pattern, x), cell_average(pattern, y)
     origin = X[0, 0, :2] - 0.5 * ELL * (plate_result.pmesh.U[:, 0] + plate_result.pmesh.U[:, 1])
     pts = (X[..., :2] - origin).reshape(-1, 2).T
@@ -113,6 +121,11 @@ def distance_miura_twist(plate_result):
             "max_displacement": float(np.linalg.norm(disp_bh, axis=0).max())}
 
 
+def from_log(path):
+    """Rebuild the rows from a run's printed lines (one JSON object per line)."""
+    return [json.loads(line) for line in pathlib.Path(path).read_text().splitlines() if line.startswith("{")]
+
+
 def main(argv):
     rows = []
     keep = None
@@ -120,21 +133,25 @@ def main(argv):
         for scene in SCENES:
             ref = relax_table(design, scene)
             for delta in (ELL, 1e-4):
-                for mesh in (4, 6):
+                for mesh in MESHES:
                     res = plate_case(design, scene, mesh, delta)
                     row = {"design": design, "scene": scene, "delta": delta, "mesh": mesh, "relax": ref}
                     if isinstance(res, tuple):
                         row["plate"] = res[0]
-                        if (design, scene, delta, mesh) == ("miura", "twist", ELL, 6):
+                        if (design, scene, delta, mesh) == ("eggbox", "twist", ELL, MESHES[-1]):
                             keep = res[1]
                     else:
                         row["plate"] = res
                     rows.append(row)
                     print(json.dumps(row, default=float), flush=True)
     out = {"rows": rows}
+    t = time.perf_counter()
+    mem = plate_case("eggbox", "twist", MESHES[-1], ELL, memory=True)[0]
+    out["plate_memory_case"] = {"case": "eggbox twist, delta = l, mesh 4", "peak_MB": mem.get("peak_MB"),
+                                "seconds_with_tracemalloc": time.perf_counter() - t}
     if "--rerun-relax" in argv and keep is not None:
-        out["miura_twist_distance"] = distance_miura_twist(keep)
-        print(out["miura_twist_distance"], flush=True)
+        out["eggbox_twist_distance"] = distance_eggbox_twist(keep)
+        print(out["eggbox_twist_distance"], flush=True)
     OUT.mkdir(exist_ok=True)
     (OUT / "plate_vs_barhinge.json").write_text(json.dumps(out, indent=1, sort_keys=True, default=float) + "\n")
 

@@ -169,7 +169,7 @@ def plot(res, path):
     ax.set_box_aspect((np.ptp(y[0]) or 1, np.ptp(y[1]) or 1, max(np.ptp(y[2]), 0.25 * span)))
     ax.set_zticks(np.round(np.linspace(y[2].min(), y[2].max(), 3), 2))
     ax.set_title(f"y_eff, coloured by Gauss curvature ({res.scene.kind})")
-    fig.colorbar(surf, ax=ax, shrink=0.6, label="K")
+    fig.colorbar(surf, ax=ax, shrink=0.6, pad=0.15, label="K")
     ax2 = fig.add_subplot(1, 2, 2)
     tc = ax2.tripcolor(m.p[0], m.p[1], m.t.T, th, shading="gouraud", cmap="viridis")
     ax2.set_aspect("equal")

@@ -150,9 +150,12 @@ def plot(res, path):
     K, th = f["gauss_curvature"], f["theta"]
     # the surface drawn on a 3x refined triangulation (the Argyris field evaluated there), coloured by
     # K interpolated linearly from the vertices (where K is exact)
-    fine = m.refined(2)
     disc = res.disc
-    P = disc.by.probes(fine.p)
+    fine = m.refined(2)
+    try:
+        P = disc.by.probes(fine.p)
+    except ValueError:  # refined circle meshes put new boundary points on the circle, outside the mesh
+        fine, P = m, disc.by.probes(m.p)
     y = np.stack([P @ res.U[disc.y_block(i)] for i in range(3)])
     from matplotlib.tri import LinearTriInterpolator, Triangulation
 

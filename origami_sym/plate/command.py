@@ -6,7 +6,6 @@ Argument parsing and printing only; the work is :func:`origami_sym.plate.solve.s
 from __future__ import annotations
 
 import json
-import sys
 
 
 def add_plate_parser(subparsers):

@@ -59,12 +59,6 @@ class Motion:
     def apply(self, p):
         return (p - self.centre) @ self.Q.T + self.centre + self.shift
 
-    def scaled(self, s, axis_angle):
-        """The motion at load factor s (rotation angle and shift scaled by s)."""
-        axis, angle = axis_angle
-        Q = rotation(axis, s * angle) if axis is not None else np.eye(3)
-        return Motion(Q, self.centre, s * self.shift)
-
 
 @dataclass
 class Clamp:

@@ -25,10 +25,10 @@ layer and those below it; tests/test_layers.py enforces it, docs/architecture.md
 
 from origami_sym.version import __version__
 
-_API = ("Interval", "KINDS", "VerifyReport", "bending_hessians", "closed_form", "design", "design_summary",
-        "eggbox", "estimate_recovery_memory", "evaluate", "generate", "interval", "miura", "quantity_names",
-        "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_report", "theta_values", "vectors", "verify",
-        "write_soft_mode")
+_API = ("bending_hessians", "closed_form", "design", "design_summary", "eggbox", "estimate_recovery_memory",
+        "evaluate", "generate", "Interval", "interval", "KINDS", "miura", "plate_summary", "quantity_names",
+        "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_report", "solve_plate", "theta_values",
+        "vectors", "verify", "VerifyReport", "write_soft_mode")
 
 
 def __getattr__(name):

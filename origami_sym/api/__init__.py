@@ -456,9 +456,11 @@ def extra_generated(directory=None) -> list:
     that belong in ``directory``: always in the checkout's generated/, elsewhere only where a copy
     already is. Each is a :class:`~origami_sym.codegen.spec.GeneratedFile`."""
     from origami_sym.barhinge import kernels_codegen
+    from origami_sym.plate import kernel_codegen as plate_kernels
 
     directory = Path(directory) if directory is not None else default_generated_dir()
-    makers = [(kernels_codegen.FILENAME, kernels_codegen.generated_file)]
+    makers = [(kernels_codegen.FILENAME, kernels_codegen.generated_file),
+              (plate_kernels.FILENAME, plate_kernels.generated_file)]
     here = directory.resolve() == default_generated_dir().resolve()
     return [make() for name, make in makers if here or (directory / name).exists()]
 
@@ -473,6 +475,27 @@ def relax(design: Any, scene: str = "recovery", bending_hessian: Any = None, **o
     return run_relax(design, scene=scene, bending_hessian=bending_hessian, **options)
 
 
+def solve_plate(design: Any, scene: str = "bend", mesh: int = 8, **options: Any):
+    """The effective plate of eq:finalEnergyForm under loads (Sec. 5.4 outlook): y_eff and theta of
+    ``design`` in ``scene`` (``bend``, ``twist``, ``stretch``, ``recovery`` or a TOML scene file, the
+    vocabulary of :func:`relax`) on a ``mesh`` x ``mesh`` mesh; a
+    :class:`origami_sym.plate.solve.PlateResult`. Options: :func:`origami_sym.plate.solve.solve_plate`."""
+    from origami_sym.plate.solve import solve_plate as _solve
+
+    return _solve(design, scene, mesh, **options)
+
+
+def plate_summary(result: Any, out: str | os.PathLike | None = None) -> dict:
+    """The JSON object ``origami-sym plate --json`` prints (energies, constraint residuals, Newton
+    iterations, dofs, mesh); with ``out``, also writes plate.vtu (ParaView), plate.json and figures."""
+    from origami_sym.plate.output import summary, write_outputs
+
+    data = summary(result)
+    if out is not None:
+        data["files"] = [str(p) for p in write_outputs(result, out)]
+    return data
+
+
 from origami_sym.api.modes import (  # noqa: E402  (the second half of the front door)
     KINDS,
     check_output_dir,
@@ -485,9 +508,9 @@ from origami_sym.api.modes import (  # noqa: E402  (the second half of the front
     write_soft_mode,
 )
 
-__all__ = ["KINDS", "Interval", "MAX_NAME_LENGTH", "VerifyReport", "bending_hessians", "check_generated",
-           "check_module_name", "check_output_dir", "check_quantity_names", "closed_form", "default_generated_dir",
-           "design", "design_summary", "eggbox", "estimate_recovery_memory", "evaluate", "extra_generated",
-           "generate", "generation_plan", "interval", "miura", "quantity_help", "quantity_names", "recovery_options",
+__all__ = ["bending_hessians", "check_generated", "check_module_name", "check_output_dir", "check_quantity_names",
+           "closed_form", "default_generated_dir", "design", "design_summary", "eggbox", "estimate_recovery_memory",
+           "evaluate", "extra_generated", "generate", "generation_plan", "Interval", "interval", "KINDS",
+           "MAX_NAME_LENGTH", "miura", "plate_summary", "quantity_help", "quantity_names", "recovery_options",
            "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report",
-           "theta_values", "vectors", "verify", "write_generated", "write_soft_mode"]
+           "solve_plate", "theta_values", "vectors", "verify", "VerifyReport", "write_generated", "write_soft_mode"]

@@ -26,6 +26,7 @@
 import mpmath
 import sympy as sp
 
+from origami_sym.algebra.evaluate import TowerPoint  # noqa: E402
 from origami_sym.algebra.numbers import to_tower
 from origami_sym.algebra.tower import S
 from origami_sym.designs import eggbox, miura, vectors
@@ -55,10 +56,8 @@ print("Delta = b^2 + c^2 - d^2 =", sp.factor(m.Delta.to_sympy()))
 # at theta = 0, d = b and Delta = c^2.
 
 # %%
-conv = lambda q: mpmath.mpf(int(q.p)) / int(q.q)
-rad0 = m.tower.radical_values(mpmath.mpf(0), conv, mpmath.sqrt)
-print("cos(gamma(0)) =", m.cos_gamma.evaluate(mpmath.mpf(0), rad0, conv),
-      " sin(gamma(0)) =", m.sin_gamma.evaluate(mpmath.mpf(0), rad0, conv))
+at0 = TowerPoint(m.tower, 0)  # the one exact-evaluation helper (origami_sym.algebra.evaluate)
+print("cos(gamma(0)) =", at0(m.cos_gamma), " sin(gamma(0)) =", at0(m.sin_gamma))
 
 # %% [markdown]
 # ## eq:ExamplesBravParam, exactly

@@ -32,8 +32,8 @@ import time
 import mpmath
 import sympy as sp
 
-from origami_sym.algebra import numbers as NUM
 from origami_sym.algebra import tower_linalg as LA
+from origami_sym.algebra.evaluate import TowerPoint  # noqa: E402
 from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.identities import sec3_local_bending as LB
 from origami_sym.identities import sec4_moduli as M4
@@ -298,9 +298,7 @@ for name, d in DESIGNS.items():
 HESS = [(2, R(1, 2), 1), (1, R(-1, 3), 3), (R(3, 2), R(1, 4), 1), (1, R(2, 3), 2)]
 gH = DerivationGraph(design, hessians=HESS)
 mH = gH["mechanism"]
-s_ = mpmath.tan(theta / 2)
-rad = mH.tower.radical_values(s_, NUM._mpq, mpmath.sqrt)
-ev = lambda e: e.evaluate(s_, rad, NUM._mpq)
+ev = TowerPoint(mH.tower, mpmath.tan(theta / 2))  # the one exact-evaluation helper
 G = LB.gen_param_basis(gH)
 coeffs = [mpmath.mpf(x) for x in ("0.5", "-1.2", "0.8", "0.3")]
 z = [sum(ev(G[r][c]) * coeffs[c] for c in range(4)) for r in range(8)]
@@ -350,15 +348,14 @@ for name, d in DESIGNS.items():
 g0 = DerivationGraph(DESIGNS["miura"])
 m0 = g0["mechanism"]
 th0 = mpmath.mpf(mechanism_interval(DESIGNS["miura"]).theta_plus) / 2
-s0 = mpmath.tan(th0 / 2)
-rad0 = m0.tower.radical_values(s0, NUM._mpq, mpmath.sqrt)
+at0 = TowerPoint(m0.tower, mpmath.tan(th0 / 2))
 for which in ("u0", "v0"):
     Kst = g0["K_" + which]
     Kn = mpmath.matrix(4, 4)
     for k, P in Kst.terms.items():
         for p in range(4):
             for q in range(4):
-                Kn[p, q] += num(Kst.moduli[k]) * P[p][q].evaluate(s0, rad0, NUM._mpq)
+                Kn[p, q] += num(Kst.moduli[k]) * at0(P[p][q])
     eig = sorted(mpmath.eigsy(Kn)[0], key=abs)
     assert abs(eig[0]) < mpmath.mpf(10) ** -40 and abs(eig[1]) < mpmath.mpf(10) ** -40 and min(eig[2:]) > 0
     # the rank-2 kernel is proved exactly above ("stiffness-kernel"), so the two smallest are 0;

@@ -17,7 +17,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from origami_sym.algebra import numbers as NUM
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.identities import energy as EN
 from origami_sym.identities import sec3_local_bending as LB
 from origami_sym.identities import sec4_moduli as M4
@@ -197,9 +197,7 @@ def test_step5_first_order_angles_numeric(any_design, graph_for):
 def _compatible_z(g, theta, coeffs):
     """z = G (bend, twist, dth_u0, dth_v0): a solution of eq:micon1 (remark3.4-genparam), numerically."""
     m = g["mechanism"]
-    s = mpmath.tan(theta / 2)
-    rad = m.tower.radical_values(s, NUM._mpq, mpmath.sqrt)
-    ev = lambda e: e.evaluate(s, rad, NUM._mpq)
+    ev = TowerPoint(m.tower, mpmath.tan(theta / 2))
     G = LB.gen_param_basis(g)
     z = [sum(ev(G[r][c]) * coeffs[c] for c in range(4)) for r in range(8)]
     B = [[ev(x) for x in row] for row in g["B"]]
@@ -243,9 +241,7 @@ def test_stiffness_psd_rank_two_numeric(any_design, graph_for):
     m = g["mechanism"]
     for frac in (0.2, 0.75):
         theta = _theta(any_design, frac)
-        s = mpmath.tan(theta / 2)
-        rad = m.tower.radical_values(s, NUM._mpq, mpmath.sqrt)
-        ev = lambda e: e.evaluate(s, rad, NUM._mpq)
+        ev = TowerPoint(m.tower, mpmath.tan(theta / 2))
         for which in ("u0", "v0"):
             K = g["K_" + which]
             Kn = mpmath.matrix(4, 4)

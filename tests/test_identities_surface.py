@@ -18,6 +18,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.identities import sec5_surface as S
 from origami_sym.identities import sec5_surface_generic as SG
 from origami_sym.identities import verify
@@ -191,7 +192,6 @@ def test_dichotomy_sign_of_lambda_primes_numeric(designs, name, sign, graph_for)
     Eggbox < 0; so by the proved sign-gauss-curvature pure bending has K < 0 (Miura) / K > 0 (Eggbox)."""
     import mpmath
 
-    from origami_sym.algebra.numbers import _mpq
     from origami_sym.kinematics.interval import mechanism_interval
 
     g = graph_for(designs[name])
@@ -201,9 +201,7 @@ def test_dichotomy_sign_of_lambda_primes_numeric(designs, name, sign, graph_for)
     lo, hi = float(iv.theta_minus), float(iv.theta_plus)
     with mpmath.workdps(50):
         for th in np.linspace(lo, hi, 27)[1:-1]:
-            s = mpmath.tan(mpmath.mpf(th) / 2)
-            rad = m.tower.radical_values(s, _mpq, mpmath.sqrt)
-            val = (dlu * dlv * lu * lv).evaluate(s, rad, _mpq)
+            val = TowerPoint(m.tower, mpmath.tan(mpmath.mpf(th) / 2))(dlu * dlv * lu * lv)
             assert sign * val > 0, (name, th)
 
 

@@ -16,6 +16,7 @@ import mpmath
 import numpy as np
 import sympy as sp
 
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.algebra.tower import Elem
 from origami_sym.tensors.graph import Stiffness
 
@@ -56,9 +57,8 @@ def node_value_of(value, graph, theta, dps=None):
 
 def _value_at(value, tower, theta, dps):
     def at(th):
-        s = mpmath.tan(th / 2)
-        radicals = tower.radical_values(s, _mpq, mpmath.sqrt)
-        return _map_mp(value, lambda e: _elem_mp(e, s, radicals))
+        point = TowerPoint(tower, mpmath.tan(th / 2))
+        return _map_mp(value, lambda e: _elem_mp(e, point))
 
     try:
         return at(theta)
@@ -77,18 +77,14 @@ def _map_pair(a, b):
     return (a + b) / 2
 
 
-def _mpq(q):
-    return mpmath.mpf(int(q.p)) / int(q.q)
-
-
 def _elem_float(e, s, radicals):
     if isinstance(e, Elem):
         return np.broadcast_to(np.asarray(e.evaluate(s, radicals, _float), dtype=float), s.shape)
     return np.broadcast_to(float(sp.N(e, 20)), s.shape)  # exact SymPy constant (moduli)
 
 
-def _elem_mp(e, s, radicals):
-    return e.evaluate(s, radicals, _mpq) if isinstance(e, Elem) else mpmath.mpf(str(sp.N(e, mpmath.mp.dps)))
+def _elem_mp(e, point):
+    return point(e) if isinstance(e, Elem) else mpmath.mpf(str(sp.N(e, mpmath.mp.dps)))
 
 
 def _map(value, fn, shape):

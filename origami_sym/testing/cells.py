@@ -12,15 +12,13 @@ from __future__ import annotations
 
 import mpmath
 
-from origami_sym.algebra.numbers import _mpq
+from origami_sym.algebra.evaluate import TowerPoint
 from origami_sym.identities.sec4_moduli import _cr, angle_vectors
 
 
 def crease_values(mech, theta):
     """t_i(theta), i = 1..4, as mpmath 3-lists (exact tower elements evaluated at s = tan(theta/2))."""
-    s = mpmath.tan(theta / 2)
-    rad = mech.tower.radical_values(s, _mpq, mpmath.sqrt)
-    return [[x.evaluate(s, rad, _mpq) for x in t] for t in mech.t]
+    return TowerPoint(mech.tower, mpmath.tan(theta / 2))(mech.t)
 
 
 def _mv(M, v):

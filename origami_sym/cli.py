@@ -76,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_generate_parser(sub)
 
     add_recovery_parser(sub)
+    from origami_sym.sweep.command import add_sweep_parser
+
+    add_sweep_parser(sub)
 
     sh = sub.add_parser("show", help="print the derived closed form of a quantity")
     sh.add_argument("design", metavar="DESIGN")
@@ -114,6 +117,8 @@ def main(argv=None) -> int:
             from origami_sym.barhinge.cli import cmd_recovery
 
             return cmd_recovery(args)
+        if args.command == "sweep":
+            return args.func(args)
         if args.command == "soft-mode":
             from origami_sym.surface.cli import cmd_soft_mode
 

@@ -37,6 +37,11 @@ def _entries(directory):
         if not (path.is_file() and path.suffix == ".py"):
             problems.append(CheckResult(path, "unexpected"))
             continue
+        if path.name.startswith("parametric_"):  # parametric kernels: origami_sym.codegen.parametric
+            from origami_sym.codegen.parametric import check_file
+
+            problems.append(CheckResult(path, *check_file(path)))
+            continue
         header = read_header(path)
         if "design" not in header or "slug" not in header or "quantities" not in header:
             problems.append(CheckResult(path, "no-header"))

@@ -122,6 +122,17 @@ def cmd_generate(args) -> int:
             else:
                 path = generator.write(module, directory)
                 print(f"wrote {path} ({len(module.source.encode())} bytes, {len(spec.quantities)} quantities)")
+        if not args.designs:  # the parametric family modules go with the bundled ones
+            from origami_sym.codegen import parametric
+
+            if args.check:
+                for path, d in parametric.check_parametric(directory):
+                    stale += bool(d)
+                    sys.stdout.write(d)
+                    print(f"{'STALE' if d else 'ok   '} {path}")
+            else:
+                for path in parametric.write_all(directory):
+                    print(f"wrote {path}")
         if args.check and stale:
             print(f"{stale} generated module(s) stale: run `origami-sym generate` (or python -m origami_sym.codegen)"
                   " and commit the result", file=sys.stderr)

@@ -192,20 +192,43 @@ def check_parametric(directory) -> list:
     return [(directory / m.filename, diff(_as_generated(m), directory)) for m in all_modules()]
 
 
-class _Spec:
-    def __init__(self, slug):
-        self.slug = slug
-
-
-class _AsGenerated:
-    """The two attributes codegen.files.write/diff read from a module."""
-
-    def __init__(self, module):
-        self.source, self.filename, self.spec = module.source, module.filename, _Spec(module.slug)
+@dataclass
+class _Slug:
+    slug: str
 
 
 def _as_generated(module):
-    return _AsGenerated(module)
+    """The attributes codegen.files.write/diff read (source, filename, spec.slug)."""
+    from types import SimpleNamespace
+
+    return SimpleNamespace(source=module.source, filename=module.filename, spec=_Slug(module.slug))
+
+
+def read_family(path) -> str | None:
+    """The family of a parametric module's header (None for any other file)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            head = [fh.readline() for _ in range(8)]
+    except OSError:
+        return None
+    if "# kind: parametric\n" not in head:
+        return None
+    for line in head:
+        if line.startswith("# family: "):
+            name = line[len("# family: "):].strip()
+            return name if name in FAMILIES else None
+    return None
+
+
+def check_file(path):
+    """(status, diff) of one parametric module: "ok", "stale", or "unexpected" (unknown family)."""
+    from origami_sym.codegen.files import diff
+
+    family = read_family(path)
+    if family is None:
+        return "unexpected", ""
+    d = diff(_as_generated(generate_parametric(family)), pathlib.Path(path).parent)
+    return ("stale" if d else "ok"), d
 
 
 def main(argv=None) -> int:

@@ -2,7 +2,7 @@
 # kind: parametric
 # generator-version: 1.0
 # sympy-version: 1.14.0
-# input-hash: sha256:4a213a57ecfeeccf15237a724ff662bc44dbd6b5a220848636229cba2583262d
+# input-hash: sha256:6f33dd4bcbc26a88dd53897c2e4540bca8470f980d7d4f142c8a254a2ce38bb8
 # slug: parametric_eggbox
 # family: eggbox
 # quantities: nu norm_u norm_v u_sq v_sq u_dot_v A V_123 V_234 V_341 V_412 u_dot_du v_dot_dv gauss_sign_bend gauss_sign_twist b_1 b_2 b_3 b_4 K_u0_eig_min K_u0_eig_max K_v0_eig_min K_v0_eig_max delta
@@ -52,13 +52,13 @@ ARGUMENTS = ('theta', 'l', 'w', 'alpha', 'fold')
 PARAMETERS = ('l', 'w', 'alpha', 'fold')
 QUANTITIES = ('nu', 'norm_u', 'norm_v', 'u_sq', 'v_sq', 'u_dot_v', 'A', 'V_123', 'V_234', 'V_341', 'V_412', 'u_dot_du', 'v_dot_dv', 'gauss_sign_bend', 'gauss_sign_twist', 'b_1', 'b_2', 'b_3', 'b_4', 'K_u0_eig_min', 'K_u0_eig_max', 'K_v0_eig_min', 'K_v0_eig_max', 'delta')
 GENERATOR_VERSION = '1.0'
-INPUT_HASH = '4a213a57ecfeeccf15237a724ff662bc44dbd6b5a220848636229cba2583262d'
+INPUT_HASH = '6f33dd4bcbc26a88dd53897c2e4540bca8470f980d7d4f142c8a254a2ce38bb8'
 CLOSED_FORM_INTERVAL = True
 REASONS = (
-    'input: length l must be positive',
-    'input: length w must be positive',
-    'input: angle alpha must lie in (0, pi)',
-    'input: angle alpha must lie in (0, pi)',
+    'input: sector angle alpha must lie in (0, pi)',
+    'input: sector angle alpha must lie in (0, pi)',
+    'input: crease length w must be positive',
+    'input: crease length l must be positive',
     'input: no crease t2 has these sector angles a12, a23 with the given fold of t4',
     'eq:tangentsConstraints: t1r . (t2r x t3r) = 0: creases t1, t2, t3 are coplanar',
     'eq:tangentsConstraints: t2r . (t3r x t4r) = 0: creases t2, t3, t4 are coplanar',
@@ -69,7 +69,7 @@ REASONS = (
     'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3')
-_CHECKS = (('input: length l must be positive', 'check_0'), ('input: length w must be positive', 'check_1'), ('input: angle alpha must lie in (0, pi)', 'check_2'), ('input: angle alpha must lie in (0, pi)', 'check_3'))
+_CHECKS = (('input: sector angle alpha must lie in (0, pi)', 'check_0'), ('input: sector angle alpha must lie in (0, pi)', 'check_1'), ('input: crease length w must be positive', 'check_2'), ('input: crease length l must be positive', 'check_3'))
 
 
 def _k_nu(theta, l, w, alpha, fold):
@@ -1598,8 +1598,8 @@ def _k_reference(theta, l, w, alpha, fold):
     ref_scale = numpy.sqrt(numpy.maximum(numpy.maximum(numpy.maximum(g11, g22), g33), g44))
     ref_area_sq = (t2r_y*t3r_z + t2r_z*(t1r_y - t3r_y))**2 + (t2r_y*(t1r_x - t3r_x) - (-l + t2r_x)*(t1r_y - t3r_y))**2 + (-t2r_z*(t1r_x - t3r_x) - t3r_z*(-l + t2r_x))**2
     angle_sum = 4*alpha
-    check_3 = numpy.pi - alpha
-    return ref_V_123, ref_V_234, ref_V_341, ref_V_412, r_c2, ref_scale, ref_area_sq, angle_sum, l, w, alpha, check_3
+    check_1 = numpy.pi - alpha
+    return ref_V_123, ref_V_234, ref_V_341, ref_V_412, r_c2, ref_scale, ref_area_sq, angle_sum, alpha, check_1, w, l
 
 def _k_events(theta, l, w, alpha, fold):
     """50 assignments."""

@@ -2,7 +2,7 @@
 # kind: parametric
 # generator-version: 1.0
 # sympy-version: 1.14.0
-# input-hash: sha256:1843494ab5e180a65b51bede56b96580070cd542faeac12b81dbe68a3f812232
+# input-hash: sha256:48e2b5cef58bb43f71fb7474576fcb71889b6260f6b681464ac3c93af9e0472d
 # slug: parametric_eggbox_symmetric
 # family: eggbox_symmetric
 # quantities: nu norm_u norm_v u_sq v_sq u_dot_v A V_123 V_234 V_341 V_412 u_dot_du v_dot_dv gauss_sign_bend gauss_sign_twist b_1 b_2 b_3 b_4 K_u0_eig_min K_u0_eig_max K_v0_eig_min K_v0_eig_max delta
@@ -52,13 +52,13 @@ ARGUMENTS = ('theta', 'l', 'w', 'alpha')
 PARAMETERS = ('l', 'w', 'alpha')
 QUANTITIES = ('nu', 'norm_u', 'norm_v', 'u_sq', 'v_sq', 'u_dot_v', 'A', 'V_123', 'V_234', 'V_341', 'V_412', 'u_dot_du', 'v_dot_dv', 'gauss_sign_bend', 'gauss_sign_twist', 'b_1', 'b_2', 'b_3', 'b_4', 'K_u0_eig_min', 'K_u0_eig_max', 'K_v0_eig_min', 'K_v0_eig_max', 'delta')
 GENERATOR_VERSION = '1.0'
-INPUT_HASH = '1843494ab5e180a65b51bede56b96580070cd542faeac12b81dbe68a3f812232'
+INPUT_HASH = '48e2b5cef58bb43f71fb7474576fcb71889b6260f6b681464ac3c93af9e0472d'
 CLOSED_FORM_INTERVAL = True
 REASONS = (
-    'input: length l must be positive',
-    'input: length w must be positive',
-    'input: symmetric Eggbox angle alpha must lie in (pi/2, pi)',
-    'input: symmetric Eggbox angle alpha must lie in (pi/2, pi)',
+    'input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)',
+    'input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)',
+    'input: crease length w must be positive',
+    'input: crease length l must be positive',
     'input: no crease t2 has these sector angles a12, a23 with the given fold of t4',
     'eq:tangentsConstraints: t1r . (t2r x t3r) = 0: creases t1, t2, t3 are coplanar',
     'eq:tangentsConstraints: t2r . (t3r x t4r) = 0: creases t2, t3, t4 are coplanar',
@@ -69,7 +69,7 @@ REASONS = (
     'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3')
-_CHECKS = (('input: length l must be positive', 'check_0'), ('input: length w must be positive', 'check_1'), ('input: symmetric Eggbox angle alpha must lie in (pi/2, pi)', 'check_2'), ('input: symmetric Eggbox angle alpha must lie in (pi/2, pi)', 'check_3'))
+_CHECKS = (('input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)', 'check_0'), ('input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)', 'check_1'), ('input: crease length w must be positive', 'check_2'), ('input: crease length l must be positive', 'check_3'))
 
 
 def _k_nu(theta, l, w, alpha):
@@ -1529,9 +1529,9 @@ def _k_reference(theta, l, w, alpha):
     ref_scale = numpy.sqrt(numpy.maximum(numpy.maximum(numpy.maximum(g11, g22), g33), g44))
     ref_area_sq = (t1r_x - t3r_x)**2*(t2r_y - t4r_y)**2 + (t1r_x - t3r_x)**2*(t2r_z - t4r_z)**2 + (t1r_z - t3r_z)**2*(t2r_y - t4r_y)**2
     angle_sum = 4*alpha
-    check_2 = alpha - 1/2*numpy.pi
-    check_3 = numpy.pi - alpha
-    return ref_V_123, ref_V_234, ref_V_341, ref_V_412, 1, ref_scale, ref_area_sq, angle_sum, l, w, check_2, check_3
+    check_0 = alpha - 1/2*numpy.pi
+    check_1 = numpy.pi - alpha
+    return ref_V_123, ref_V_234, ref_V_341, ref_V_412, 1, ref_scale, ref_area_sq, angle_sum, check_0, check_1, w, l
 
 def _k_events(theta, l, w, alpha):
     """46 assignments."""

@@ -92,33 +92,33 @@ def _sector_family_vectors(prog, p):
     return ts, c2, sum(angles)
 
 
-def _in_open(name, x, lo, hi, what):
-    message = f"input: {what} {name} must lie in ({lo}, {hi})"
+def _in_open(x, lo, hi, what):
+    message = f"input: {what} must lie in ({lo}, {hi})"
     return [(message, x - sp.sympify(lo)), (message, sp.sympify(hi) - x)]
 
 
-def _positive(name, x, what="length"):
+def _positive(name, x, what="crease length"):
     return [(f"input: {what} {name} must be positive", x)]
 
 
-def _miura_checks(p):
-    return (_positive("l", p["l"]) + _positive("w", p["w"]) + _in_open("alpha", p["alpha"], 0, "pi", "angle")
-            + _in_open("fold", p["fold"], 0, "pi", "miura fold"))
+def _miura_checks(p):  # in the order miura() and from_sector_angles() check them
+    return (_in_open(p["fold"], 0, "pi", "miura fold") + _in_open(p["alpha"], 0, "pi", "sector angle alpha")
+            + _positive("w", p["w"]) + _positive("l", p["l"]))
 
 
 def _eggbox_checks(p):
-    return _positive("l", p["l"]) + _positive("w", p["w"]) + _in_open("alpha", p["alpha"], 0, "pi", "angle")
+    return _in_open(p["alpha"], 0, "pi", "sector angle alpha") + _positive("w", p["w"]) + _positive("l", p["l"])
 
 
 def _eggbox_symmetric_checks(p):
-    return (_positive("l", p["l"]) + _positive("w", p["w"])
-            + _in_open("alpha", p["alpha"], "pi/2", "pi", "symmetric Eggbox angle"))
+    return (_in_open(p["alpha"], "pi/2", "pi", "the symmetric Eggbox reference needs alpha")
+            + _positive("w", p["w"]) + _positive("l", p["l"]))
 
 
 def _sector_checks(p):
     out = []
     for k in ("a12", "a23", "a34", "a41"):
-        out += _in_open(k, p[k], 0, "pi", "sector angle")
+        out += _in_open(p[k], 0, "pi", f"sector angle {k}")
     for k in ("l1", "l2", "l3", "l4"):
         out += _positive(k, p[k], "crease length")
     out.append(("input: branch must be +1 or -1", 1 - sp.Abs(sp.Abs(p["branch"]) - 1)))

@@ -2,7 +2,7 @@
 # kind: parametric
 # generator-version: 1.0
 # sympy-version: 1.14.0
-# input-hash: sha256:48e2b5cef58bb43f71fb7474576fcb71889b6260f6b681464ac3c93af9e0472d
+# input-hash: sha256:9f5c18e9f71ca4734459030ba0b6714166abaa9e5076f3b76e97e2e697842152
 # slug: parametric_eggbox_symmetric
 # family: eggbox_symmetric
 # quantities: nu norm_u norm_v u_sq v_sq u_dot_v A V_123 V_234 V_341 V_412 u_dot_du v_dot_dv gauss_sign_bend gauss_sign_twist b_1 b_2 b_3 b_4 K_u0_eig_min K_u0_eig_max K_v0_eig_min K_v0_eig_max delta
@@ -52,7 +52,7 @@ ARGUMENTS = ('theta', 'l', 'w', 'alpha')
 PARAMETERS = ('l', 'w', 'alpha')
 QUANTITIES = ('nu', 'norm_u', 'norm_v', 'u_sq', 'v_sq', 'u_dot_v', 'A', 'V_123', 'V_234', 'V_341', 'V_412', 'u_dot_du', 'v_dot_dv', 'gauss_sign_bend', 'gauss_sign_twist', 'b_1', 'b_2', 'b_3', 'b_4', 'K_u0_eig_min', 'K_u0_eig_max', 'K_v0_eig_min', 'K_v0_eig_max', 'delta')
 GENERATOR_VERSION = '1.0'
-INPUT_HASH = '48e2b5cef58bb43f71fb7474576fcb71889b6260f6b681464ac3c93af9e0472d'
+INPUT_HASH = '9f5c18e9f71ca4734459030ba0b6714166abaa9e5076f3b76e97e2e697842152'
 CLOSED_FORM_INTERVAL = True
 REASONS = (
     'input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)',
@@ -60,13 +60,13 @@ REASONS = (
     'input: crease length w must be positive',
     'input: crease length l must be positive',
     'input: no crease t2 has these sector angles a12, a23 with the given fold of t4',
+    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
     'eq:tangentsConstraints: t1r . (t2r x t3r) = 0: creases t1, t2, t3 are coplanar',
     'eq:tangentsConstraints: t2r . (t3r x t4r) = 0: creases t2, t3, t4 are coplanar',
     'eq:tangentsConstraints: t3r . (t4r x t1r) = 0: creases t3, t4, t1 are coplanar',
     'eq:tangentsConstraints: t4r . (t1r x t2r) = 0: creases t4, t1, t2 are coplanar',
     'eq:selfConstraint: panels conv(0, t1r, t2r) and conv(0, t3r, t4r) intersect away from the vertex',
     'eq:selfConstraint: panels conv(0, t1r, t4r) and conv(0, t2r, t3r) intersect away from the vertex',
-    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3')
 _CHECKS = (('input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)', 'check_0'), ('input: the symmetric Eggbox reference needs alpha must lie in (pi/2, pi)', 'check_1'), ('input: crease length w must be positive', 'check_2'), ('input: crease length l must be positive', 'check_3'))
@@ -1585,8 +1585,8 @@ def _k_events(theta, l, w, alpha):
 
 def _k_interval(theta, l, w, alpha):
     """2 assignments."""
-    theta_minus = numpy.arccos(((1/(numpy.tan((1/2)*alpha))))**2) - numpy.pi
-    theta_plus = numpy.arccos(((1/(numpy.tan((1/2)*alpha))))**2)
+    theta_minus = numpy.arccos((numpy.cos(alpha) + 1)/(1 - numpy.cos(alpha))) - numpy.pi
+    theta_plus = numpy.arccos((numpy.cos(alpha) + 1)/(1 - numpy.cos(alpha)))
     return theta_minus, theta_plus
 
 
@@ -1649,15 +1649,16 @@ def validity(*params):
     for k, (_, name) in enumerate(_CHECKS):
         mark(k, ~(ref[name] > 0))  # NaN margins (undefined) fail too
     base = len(_CHECKS)
+    # the presets' order: t2 exists, to_bravais_frame (u0 x v0 != 0), then Design.validate
     mark(base, ~(ref["ref_c2"] >= 0))
+    mark(base + 1, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
     tol = _TANGENT_REL * ref["ref_scale"] ** 3
     V = [ref[f"ref_V_{ijk}"] for ijk in ("123", "234", "341", "412")]
     for i in range(4):
-        mark(base + 1 + i, ~(numpy.abs(V[i]) > tol))
+        mark(base + 2 + i, ~(numpy.abs(V[i]) > tol))
     sg = numpy.stack([numpy.sign(V[1]), -numpy.sign(V[2]), numpy.sign(V[3]), -numpy.sign(V[0])])
     for m, ((i, j), (p, q)) in enumerate((((0, 1), (2, 3)), ((0, 3), (1, 2)))):
-        mark(base + 5 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
-    mark(base + 7, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
+        mark(base + 6 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
     return code.reshape(shape)
 
 

@@ -62,13 +62,13 @@ REASONS = (
     'input: crease length w must be positive',
     'input: crease length l must be positive',
     'input: no crease t2 has these sector angles a12, a23 with the given fold of t4',
+    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
     'eq:tangentsConstraints: t1r . (t2r x t3r) = 0: creases t1, t2, t3 are coplanar',
     'eq:tangentsConstraints: t2r . (t3r x t4r) = 0: creases t2, t3, t4 are coplanar',
     'eq:tangentsConstraints: t3r . (t4r x t1r) = 0: creases t3, t4, t1 are coplanar',
     'eq:tangentsConstraints: t4r . (t1r x t2r) = 0: creases t4, t1, t2 are coplanar',
     'eq:selfConstraint: panels conv(0, t1r, t2r) and conv(0, t3r, t4r) intersect away from the vertex',
     'eq:selfConstraint: panels conv(0, t1r, t4r) and conv(0, t2r, t3r) intersect away from the vertex',
-    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3', 'check_4', 'check_5')
 _CHECKS = (('input: miura fold must lie in (0, pi)', 'check_0'), ('input: miura fold must lie in (0, pi)', 'check_1'), ('input: sector angle alpha must lie in (0, pi)', 'check_2'), ('input: sector angle alpha must lie in (0, pi)', 'check_3'), ('input: crease length w must be positive', 'check_4'), ('input: crease length l must be positive', 'check_5'))
@@ -1724,15 +1724,16 @@ def validity(*params):
     for k, (_, name) in enumerate(_CHECKS):
         mark(k, ~(ref[name] > 0))  # NaN margins (undefined) fail too
     base = len(_CHECKS)
+    # the presets' order: t2 exists, to_bravais_frame (u0 x v0 != 0), then Design.validate
     mark(base, ~(ref["ref_c2"] >= 0))
+    mark(base + 1, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
     tol = _TANGENT_REL * ref["ref_scale"] ** 3
     V = [ref[f"ref_V_{ijk}"] for ijk in ("123", "234", "341", "412")]
     for i in range(4):
-        mark(base + 1 + i, ~(numpy.abs(V[i]) > tol))
+        mark(base + 2 + i, ~(numpy.abs(V[i]) > tol))
     sg = numpy.stack([numpy.sign(V[1]), -numpy.sign(V[2]), numpy.sign(V[3]), -numpy.sign(V[0])])
     for m, ((i, j), (p, q)) in enumerate((((0, 1), (2, 3)), ((0, 3), (1, 2)))):
-        mark(base + 5 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
-    mark(base + 7, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
+        mark(base + 6 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
     return code.reshape(shape)
 
 

@@ -69,13 +69,13 @@ REASONS = (
     'input: crease length l4 must be positive',
     'input: branch must be +1 or -1',
     'input: no crease t2 has these sector angles a12, a23 with the given fold of t4',
+    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
     'eq:tangentsConstraints: t1r . (t2r x t3r) = 0: creases t1, t2, t3 are coplanar',
     'eq:tangentsConstraints: t2r . (t3r x t4r) = 0: creases t2, t3, t4 are coplanar',
     'eq:tangentsConstraints: t3r . (t4r x t1r) = 0: creases t3, t4, t1 are coplanar',
     'eq:tangentsConstraints: t4r . (t1r x t2r) = 0: creases t4, t1, t2 are coplanar',
     'eq:selfConstraint: panels conv(0, t1r, t2r) and conv(0, t3r, t4r) intersect away from the vertex',
     'eq:selfConstraint: panels conv(0, t1r, t4r) and conv(0, t2r, t3r) intersect away from the vertex',
-    'eq:bravaisConstraints: u0 = t1r - t3r and v0 = t2r - t4r are parallel',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3', 'check_4', 'check_5', 'check_6', 'check_7', 'check_8', 'check_9', 'check_10', 'check_11', 'check_12')
 _CHECKS = (('input: sector angle a12 must lie in (0, pi)', 'check_0'), ('input: sector angle a12 must lie in (0, pi)', 'check_1'), ('input: sector angle a23 must lie in (0, pi)', 'check_2'), ('input: sector angle a23 must lie in (0, pi)', 'check_3'), ('input: sector angle a34 must lie in (0, pi)', 'check_4'), ('input: sector angle a34 must lie in (0, pi)', 'check_5'), ('input: sector angle a41 must lie in (0, pi)', 'check_6'), ('input: sector angle a41 must lie in (0, pi)', 'check_7'), ('input: crease length l1 must be positive', 'check_8'), ('input: crease length l2 must be positive', 'check_9'), ('input: crease length l3 must be positive', 'check_10'), ('input: crease length l4 must be positive', 'check_11'), ('input: branch must be +1 or -1', 'check_12'))
@@ -1728,15 +1728,16 @@ def validity(*params):
     for k, (_, name) in enumerate(_CHECKS):
         mark(k, ~(ref[name] > 0))  # NaN margins (undefined) fail too
     base = len(_CHECKS)
+    # the presets' order: t2 exists, to_bravais_frame (u0 x v0 != 0), then Design.validate
     mark(base, ~(ref["ref_c2"] >= 0))
+    mark(base + 1, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
     tol = _TANGENT_REL * ref["ref_scale"] ** 3
     V = [ref[f"ref_V_{ijk}"] for ijk in ("123", "234", "341", "412")]
     for i in range(4):
-        mark(base + 1 + i, ~(numpy.abs(V[i]) > tol))
+        mark(base + 2 + i, ~(numpy.abs(V[i]) > tol))
     sg = numpy.stack([numpy.sign(V[1]), -numpy.sign(V[2]), numpy.sign(V[3]), -numpy.sign(V[0])])
     for m, ((i, j), (p, q)) in enumerate((((0, 1), (2, 3)), ((0, 3), (1, 2)))):
-        mark(base + 5 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
-    mark(base + 7, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
+        mark(base + 6 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
     return code.reshape(shape)
 
 

@@ -134,7 +134,8 @@ def _fold_interval(p):
 
 def _eggbox_symmetric_interval(p):
     # fold of the t4 crease in the symmetric state: cos = cot^2(alpha/2) (docs/atlas/README.md)
-    plus = sp.acos(sp.cot(p["alpha"] / 2) ** 2)
+    c = sp.cos(p["alpha"])
+    plus = sp.acos((1 + c) / (1 - c))
     return plus - PI, plus
 
 

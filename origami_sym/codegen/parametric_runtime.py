@@ -63,15 +63,16 @@ def validity(*params):
     for k, (_, name) in enumerate(_CHECKS):
         mark(k, ~(ref[name] > 0))  # NaN margins (undefined) fail too
     base = len(_CHECKS)
+    # the presets' order: t2 exists, to_bravais_frame (u0 x v0 != 0), then Design.validate
     mark(base, ~(ref["ref_c2"] >= 0))
+    mark(base + 1, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
     tol = _TANGENT_REL * ref["ref_scale"] ** 3
     V = [ref[f"ref_V_{ijk}"] for ijk in ("123", "234", "341", "412")]
     for i in range(4):
-        mark(base + 1 + i, ~(numpy.abs(V[i]) > tol))
+        mark(base + 2 + i, ~(numpy.abs(V[i]) > tol))
     sg = numpy.stack([numpy.sign(V[1]), -numpy.sign(V[2]), numpy.sign(V[3]), -numpy.sign(V[0])])
     for m, ((i, j), (p, q)) in enumerate((((0, 1), (2, 3)), ((0, 3), (1, 2)))):
-        mark(base + 5 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
-    mark(base + 7, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
+        mark(base + 6 + m, (sg[i] == sg[j]) & (sg[p] == sg[q]) & (sg[i] == -sg[p]) & (sg[i] != 0))
     return code.reshape(shape)
 
 

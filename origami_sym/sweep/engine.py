@@ -56,11 +56,12 @@ def chunks(points: dict, config: EvalConfig, chunk_size: int) -> list:
     return out
 
 
-def _maybe_fail(config, key):
-    """Fault injection (tests): kill this worker process the first time it runs chunk ``key``."""
+def _maybe_fail(config, block):
+    """Fault injection (tests): the worker process dies (os._exit, no cleanup) the first time it
+    runs the chunk whose first design is ``fault["first_design"]``; the marker file records it."""
     marker = config.fault.get("kill_once_marker")
-    if marker and key == config.fault.get("chunk") and not os.path.exists(marker):
-        pathlib.Path(marker).write_text("killed\n")
+    if marker and int(block["design_index"][0]) == config.fault.get("first_design") and not os.path.exists(marker):
+        pathlib.Path(marker).write_text(f"killed worker pid {os.getpid()}\n")
         os._exit(17)
 
 
@@ -68,7 +69,7 @@ def run_chunk(config, key, block):
     """The rows of one chunk as a pandas DataFrame (runs on a worker)."""
     import pandas as pd
 
-    _maybe_fail(config, key)
+    _maybe_fail(config, block)
     try:
         cols = evaluate_chunk(config, block)
     except Exception as exc:  # the whole chunk failed: one row per design, the error recorded

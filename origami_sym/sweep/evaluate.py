@@ -113,18 +113,18 @@ def evaluate_chunk(config: EvalConfig, block: dict) -> dict:
     errors = [""] * (n * k)
     extra = [q for q in config.quantities if q not in m.QUANTITIES]
     if extra or config.verify or config.soft_mode:
-        _per_design(config, texts, valid, th, inside, k, extra, cols, errors)
+        _per_design(config, texts, valid, (lo, hi), th, inside, k, extra, cols, errors)
     cols["error"] = np.array(errors, dtype=object).astype(str)
     return cols
 
 
-def _per_design(config, texts, valid, th, inside, k, extra, cols, errors):
+def _per_design(config, texts, valid, interval, th, inside, k, extra, cols, errors):
     """Extra eval quantities, verification and soft modes, one design at a time."""
     from origami_sym.sweep.per_design import design_columns
 
     n = len(texts)
-    per = [design_columns(config, texts[i], th[i * k:(i + 1) * k], inside[i * k:(i + 1) * k], extra)
-           if valid[i] else None for i in range(n)]
+    per = [design_columns(config, texts[i], th[i * k:(i + 1) * k], inside[i * k:(i + 1) * k], extra,
+                          (float(interval[0][i]), float(interval[1][i]))) if valid[i] else None for i in range(n)]
     names = list(extra) + (["verify"] if config.verify else []) + (
         ["soft_mode_energy", "soft_mode_checks"] if config.soft_mode else [])
     for name in names:

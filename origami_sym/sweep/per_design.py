@@ -1,8 +1,9 @@
 """The per-design columns of a sweep that the parametric kernels do not provide.
 
 * any ``eval`` quantity (:data:`origami_sym.kinematics.quantities.QUANTITIES`): kinematic ones
-  from the numeric mechanism, tensor ones from the derivation graph at 40 digits, exactly as
-  ``origami-sym eval`` computes them (values are flattened to lists for non-scalar shapes);
+  from the numeric mechanism (with the row's interval), tensor ones from the exact derivation
+  graph at 40 digits, as ``origami-sym eval`` computes them (slow for float designs: the tower
+  of a rationalized float vertex has large rationals); non-scalar values are flattened lists;
 * ``verify``: the exact tier of the identity registry. Grid points are floats, so the design is
   verified at the exact rational value of its (float) source vertex, placed in the Bravais frame
   exactly (the identities hold for every vertex; this makes the proof path available for any
@@ -18,12 +19,12 @@ from __future__ import annotations
 import numpy as np
 
 
-def _kinematic(design, names, theta, inside):
-    from origami_sym.kinematics.interval import mechanism_interval
+def _kinematic(design, names, theta, inside, interval):
     from origami_sym.kinematics.numeric import NumericMechanism
     from origami_sym.kinematics.quantities import QUANTITIES
 
-    mech = NumericMechanism(design, interval=mechanism_interval(design))
+    # the interval of the row (the exact one of a float design costs seconds to minutes)
+    mech = NumericMechanism(design, interval=interval)
     state = mech.state(np.where(inside, theta, 0.0), outside="nan")
     return {n: np.asarray(QUANTITIES[n].numeric(state), dtype=float) for n in names}
 
@@ -79,7 +80,7 @@ def soft_mode_cells(design, kind):
     return float(checks["energy"]["E"]), bool(checks["all_passed"])
 
 
-def design_columns(config, text, theta, inside, extra) -> dict:
+def design_columns(config, text, theta, inside, extra, interval) -> dict:
     """{"values": name -> list (one per theta), "error": ""} for one valid design."""
     from origami_sym.designs.parse import parse_design
     from origami_sym.kinematics.quantities import QUANTITIES
@@ -91,7 +92,7 @@ def design_columns(config, text, theta, inside, extra) -> dict:
         kin = [n for n in extra if QUANTITIES[n].numeric is not None]
         ten = [n for n in extra if QUANTITIES[n].numeric is None]
         if kin:
-            for n, arr in _kinematic(design, kin, theta, inside).items():
+            for n, arr in _kinematic(design, kin, theta, inside, interval).items():
                 values[n] = _cells(arr, inside)
         if ten and inside.any():
             for n, arr in _tensor(design, ten, theta, inside).items():

@@ -228,8 +228,11 @@ def test_validity_of_the_preset_edges():
     codes = m.validity([1, 1, 1, -1, 1], [1, 1, 1, 1, 0], [2, 2, np.pi / 2, 2, 2], [0.0, np.pi, 0.5, 0.5, 0.5])
     r = m.reasons(codes)
     assert r[0] == r[1] == "input: miura fold must lie in (0, pi)"
-    assert r[2].startswith("eq:bravaisConstraints")  # alpha = pi/2: t2 = -t4 and u0 parallel to v0
-    with pytest.raises(DesignError, match="bravaisConstraints"):
+    # alpha = pi/2: t2 = -t4, u0 parallel to v0; in floats V_234 ~ 1e-16 is caught first, as by the preset
+    assert r[2].startswith("eq:tangentsConstraints: t2r . (t3r x t4r) = 0")
+    with pytest.raises(DesignError, match="tangentsConstraints"):
+        miura(alpha=sp.Float(np.pi / 2), fold=sp.Float(0.5))
+    with pytest.raises(DesignError, match="bravaisConstraints"):  # exactly: the frame fails first
         miura(alpha=pi / 2, fold=pi / 4)
     assert r[3] == "input: crease length l must be positive" and r[4] == "input: crease length w must be positive"
     e = load("parametric_eggbox_symmetric")

@@ -97,7 +97,7 @@ def test_invalid_regions_have_the_design_layer_reasons(tmp_path):
     by = {(round(a, 3), round(f, 3)): (v, s) for a, f, v, s in r.table[["A", "F", "valid", "reason"]].itertuples(False)}
     assert by[(2.0, 0.5)] == (True, "")
     assert by[(2.0, 3.5)] == (False, "input: miura fold must lie in (0, pi)")
-    assert by[(1.571, 0.5)][1].startswith("eq:bravaisConstraints")
+    assert by[(1.571, 0.5)][1].startswith("eq:tangentsConstraints")  # float pi/2: V_234 ~ 1e-16
     for (a, f), (valid, reason) in by.items():  # the presets agree point by point
         text = r.table.loc[(r.table["A"].round(3) == a) & (r.table["F"].round(3) == f), "design"].iloc[0]
         try:
@@ -152,7 +152,8 @@ def test_family_parsing():
     f = parse_family("sector_angles(angles=[A, B, pi/2, 3*pi/5], lengths=[1, L, 1, L], fold=F)")
     assert f.family == "sector_angles" and f.free == ("A", "B", "L", "F")
     assert f.design_text({"A": 1.0, "B": 1.25, "L": 2.0, "F": 0.5}) == (
-        "sector_angles(angles=[1.0, 1.25, pi/2, 3*pi/5], lengths=[1, 2.0, 1, 2.0], fold=0.5, branch=1)")
+        "sector_angles(angles=[1.0, 1.25, 1.5707963267948966, 1.8849555921538759], lengths=[1.0, 2.0, 1.0, 2.0], "
+        "fold=0.5, branch=1)")
     assert parse_family("eggbox(alpha=A)").family == "eggbox_symmetric"
     assert parse_family("eggbox(alpha=A, fold=F)").family == "eggbox"
 

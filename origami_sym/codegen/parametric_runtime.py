@@ -65,7 +65,9 @@ def validity(*params):
     base = len(_CHECKS)
     # the presets' order: t2 exists, to_bravais_frame (u0 x v0 != 0), then Design.validate
     mark(base, ~(ref["ref_c2"] >= 0))
-    mark(base + 1, ~(ref["ref_area_sq"] > (_TANGENT_REL * ref["ref_scale"] ** 2) ** 2))
+    # to_bravais_frame refuses float vertices only for |u0 x v0|^2 < 1e-300; near-parallel ones
+    # then fail eq:tangentsConstraints in Design.validate, as here
+    mark(base + 1, ~(numpy.abs(ref["ref_area_sq"]) >= 1e-300))
     tol = _TANGENT_REL * ref["ref_scale"] ** 3
     V = [ref[f"ref_V_{ijk}"] for ijk in ("123", "234", "341", "412")]
     for i in range(4):

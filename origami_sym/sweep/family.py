@@ -52,15 +52,17 @@ class FamilySpec:
         return [columns[v] if kind == "free" else v for _, (kind, v) in self.bindings]
 
     def design_text(self, point: dict) -> str:
-        """The DESIGN text of one point (free name -> float), parseable by parse_design."""
-        vals = {p: (repr(float(point[v])) if kind == "free" else dict(self.constants_exact)[p])
-                for p, (kind, v) in self.bindings}
+        """The DESIGN text of one point (free name -> float), parseable by parse_design (floats)."""
+        # every value as the float the kernels used: the design is the same point, and a design
+        # mixing floats with exact radicals makes the presets' canonical forms very slow
+        vals = {p: repr(float(point[v]) if kind == "free" else float(v)) for p, (kind, v) in self.bindings}
         if self.family == "miura":
             return f"miura(l={vals['l']}, w={vals['w']}, alpha={vals['alpha']}, fold={vals['fold']})"
         if self.family == "eggbox":
             return f"eggbox(l={vals['l']}, w={vals['w']}, alpha={vals['alpha']}, fold={vals['fold']})"
         if self.family == "eggbox_symmetric":
             return f"eggbox(l={vals['l']}, w={vals['w']}, alpha={vals['alpha']})"
+        vals["branch"] = str(int(float(vals["branch"])))
         a = ", ".join(vals[k] for k in _LISTS["angles"])
         ln = ", ".join(vals[k] for k in _LISTS["lengths"])
         return f"sector_angles(angles=[{a}], lengths=[{ln}], fold={vals['fold']}, branch={vals['branch']})"

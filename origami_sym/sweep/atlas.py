@@ -70,20 +70,23 @@ def atlas_figures(table, spec, out) -> list:
     fig, axs = plt.subplots(2, 3, figsize=(16, 9.2), constrained_layout=True)
     nu = col("nu")
     finite = nu[np.isfinite(nu)]
-    lim = max(float(np.percentile(np.abs(finite), 98)), 1e-12) if finite.size else 1.0
+    # nu blows up where V_234 V_412 -> 0: the scale is the 2-98 % range (values beyond are clipped)
+    lo, hi = (np.percentile(finite, [2, 98]) if finite.size else (0.0, 1.0))
     if finite.size and finite.min() < 0 < finite.max():
-        norm = colors.TwoSlopeNorm(0.0, -lim, lim)
-        cmap = "RdBu_r"
+        lim = max(abs(lo), abs(hi), 1e-12)
+        lo, hi, norm, cmap = -lim, lim, colors.TwoSlopeNorm(0.0, -lim, lim), "RdBu_r"
     else:
-        norm, cmap = colors.Normalize(finite.min() if finite.size else 0, finite.max() if finite.size else 1), "viridis"
-    _panel(axs[0, 0], fig, x, y, np.clip(nu, -lim, lim), grid, "nu (Poisson ratio); black: nu = 0", cmap, norm,
-           boundary=nu)
+        hi = hi if hi > lo else lo + 1e-12
+        norm, cmap = colors.Normalize(lo, hi), ("Blues_r" if hi <= 0 else "Reds")
+    _panel(axs[0, 0], fig, x, y, np.clip(nu, lo, hi), grid, "nu (Poisson ratio, 2-98 % range); black: nu = 0",
+           cmap, norm, boundary=nu)
     axs[0, 0].set_title("Poisson ratio: auxetic (nu < 0, blue) vs not (red)")
     # validity: 0 = valid, k = k-th distinct reason
     reasons = first["reason"].to_numpy(str)
     kinds = sorted({r for r in reasons if r})
     code = np.array([0 if not r else 1 + kinds.index(r) for r in reasons], dtype=float)
-    vcmap = colors.ListedColormap([(0.35, 0.7, 0.4)] + [plt.get_cmap("tab10")(i % 10) for i in range(len(kinds))])
+    palette = [plt.get_cmap("tab10")(i) for i in (0, 1, 3, 4, 5, 6, 8, 9)]  # no green: green is "valid"
+    vcmap = colors.ListedColormap([(0.35, 0.7, 0.4)] + [palette[i % len(palette)] for i in range(len(kinds))])
     vnorm = colors.BoundaryNorm(np.arange(-0.5, len(kinds) + 1.5), vcmap.N)
     ax = axs[0, 1]
     if grid is not None:

@@ -114,11 +114,17 @@ def atlas_figures(table, spec, out) -> list:
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
     fig.suptitle(f"{spec.text}: {theta_label}" + (f"; slice {', '.join(extra)}" if extra else ""), fontsize=12)
+    import os
+    import tempfile
+
     paths = []
     for ext in ("png", "svg"):
         path = out / f"atlas.{ext}"
         kwargs = {"dpi": 110} if ext == "png" else {"metadata": {"Date": None}}
-        fig.savefig(path, **kwargs)
+        fd, tmp = tempfile.mkstemp(prefix=".atlas.", suffix=f".{ext}", dir=out)
+        os.close(fd)
+        fig.savefig(tmp, format=ext, **kwargs)  # then renamed: never a half-written figure
+        os.replace(tmp, path)
         paths.append(path)
     plt.close(fig)
     return paths

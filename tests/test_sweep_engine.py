@@ -57,7 +57,7 @@ def test_kill_and_resume_gives_the_uninterrupted_table(tmp_path):
 def test_an_existing_cluster_by_its_scheduler_address(tmp_path):
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
         r = sweep(FAMILY, PARAMS, theta_fraction=[0.3], out=tmp_path / "remote", scheduler=cluster.scheduler_address,
                   chunk_size=16, figures=False, progress=False)
     pd.testing.assert_frame_equal(r.table, _serial(tmp_path))

@@ -126,7 +126,7 @@ def execute(config, todo, chunk_dir, workers=None, scheduler=None, progress=True
         cluster = None
         if scheduler is None:
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, dashboard_address=None, silence_logs=40)
+                                   processes=True, dashboard_address=":0", silence_logs=40)
             client = Client(cluster)
         else:
             client = Client(scheduler, timeout="30s")

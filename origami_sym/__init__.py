@@ -27,7 +27,7 @@ from origami_sym.version import __version__
 
 _API = ("bending_hessians", "closed_form", "design", "design_summary", "eggbox", "estimate_recovery_memory",
         "evaluate", "generate", "Interval", "interval", "KINDS", "miura", "plate_summary", "quantity_names",
-        "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_report", "solve_plate", "theta_values",
+        "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_report", "solve_plate", "sweep", "theta_values",
         "vectors", "verify", "VerifyReport", "write_soft_mode")
 
 

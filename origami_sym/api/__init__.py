@@ -456,13 +456,18 @@ def extra_generated(directory=None) -> list:
     that belong in ``directory``: always in the checkout's generated/, elsewhere only where a copy
     already is. Each is a :class:`~origami_sym.codegen.spec.GeneratedFile`."""
     from origami_sym.barhinge import kernels_codegen
+    from origami_sym.codegen import parametric
+    from origami_sym.codegen.parametric_families import FAMILIES
     from origami_sym.plate import kernel_codegen as plate_kernels
 
     directory = Path(directory) if directory is not None else default_generated_dir()
-    makers = [(kernels_codegen.FILENAME, kernels_codegen.generated_file),
-              (plate_kernels.FILENAME, plate_kernels.generated_file)]
     here = directory.resolve() == default_generated_dir().resolve()
-    return [make() for name, make in makers if here or (directory / name).exists()]
+    out = [make() for name, make in ((kernels_codegen.FILENAME, kernels_codegen.generated_file),
+                                     (plate_kernels.FILENAME, plate_kernels.generated_file))
+           if here or (directory / name).exists()]
+    if here or any((directory / f"{parametric.PREFIX}{name}.py").exists() for name in FAMILIES):
+        out += parametric.generated_files()
+    return out
 
 
 def relax(design: Any, scene: str = "recovery", bending_hessian: Any = None, **options: Any) -> dict:
@@ -496,6 +501,16 @@ def plate_summary(result: Any, out: str | os.PathLike | None = None) -> dict:
     return data
 
 
+def sweep(family: str, params: Sequence[str], **options: Any):
+    """A design-space sweep of a preset family (``"miura(l=1, w=W, alpha=A, fold=F)"`` with
+    ``params`` such as ``["A=1.2:2.0:64", "F=0.1:1.2:64", "W=1"]``) on the parametric generated
+    kernels, serial or on Dask; writes DIR/table.parquet, atlas figures and summary.json and returns
+    a :class:`origami_sym.atlas.run.SweepResult`. Options: :func:`origami_sym.atlas.run.sweep`."""
+    from origami_sym.atlas import sweep as _sweep
+
+    return _sweep(family, params, **options)
+
+
 from origami_sym.api.modes import (  # noqa: E402  (the second half of the front door)
     KINDS,
     check_output_dir,
@@ -513,4 +528,5 @@ __all__ = ["bending_hessians", "check_generated", "check_module_name", "check_ou
            "evaluate", "extra_generated", "generate", "generation_plan", "Interval", "interval", "KINDS",
            "MAX_NAME_LENGTH", "miura", "plate_summary", "quantity_help", "quantity_names", "recovery_options",
            "recovery_study", "relax", "sector_angles", "soft_mode", "soft_mode_options", "soft_mode_report",
-           "solve_plate", "theta_values", "vectors", "verify", "VerifyReport", "write_generated", "write_soft_mode"]
+           "solve_plate", "sweep", "theta_values", "vectors", "verify", "VerifyReport", "write_generated",
+           "write_soft_mode"]

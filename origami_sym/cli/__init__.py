@@ -1,4 +1,4 @@
-"""The ``origami-sym`` command: run, eval, interval, show, verify, generate, soft-mode, recovery, relax, plate.
+"""The ``origami-sym`` command: run, eval, interval, show, verify, generate, soft-mode, recovery, relax, plate, sweep.
 
 One module per command (argument parsing and printing only, over :mod:`origami_sym.api`).
 :func:`main` is the console script and ``python -m origami_sym``; it is the one place that
@@ -12,10 +12,10 @@ from __future__ import annotations
 import os
 import sys
 
-from origami_sym.cli import common, generate, interval, plate, recovery, relax, run, show, soft_mode, verify
+from origami_sym.cli import common, generate, interval, plate, recovery, relax, run, show, soft_mode, sweep, verify
 from origami_sym.cli import eval as eval_command
 
-COMMANDS = (run, eval_command, interval, verify, soft_mode, generate, recovery, relax, plate, show)
+COMMANDS = (run, eval_command, interval, verify, soft_mode, generate, recovery, relax, plate, sweep, show)
 _MAX_MESSAGE = 600  # a message is one readable line, not an expression dump
 
 

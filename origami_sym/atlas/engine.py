@@ -21,12 +21,12 @@ import hashlib
 import os
 import pathlib
 import sys
-import tempfile
 
 import numpy as np
 
 from origami_sym.atlas.evaluate import EvalConfig, evaluate_chunk, parameter_signature
 from origami_sym.errors import OrigamiSymError
+from origami_sym.outputs import atomic_write_with
 
 
 class SweepError(OrigamiSymError, ValueError):
@@ -88,16 +88,7 @@ def _failed_rows(config, block, message):
 
 
 def _write_atomic(df, path):
-    path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        df.to_parquet(tmp, engine="pyarrow", index=False)
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write_with(path, lambda tmp: df.to_parquet(tmp, engine="pyarrow", index=False))
 
 
 def _progress(total, enabled):

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from origami_sym.atlas.engine import SweepError, chunks, execute, require
+from origami_sym.atlas.engine import SweepError, _write_atomic, chunks, execute, require
 from origami_sym.atlas.evaluate import EvalConfig
 from origami_sym.atlas.family import parse_family
 from origami_sym.atlas.samples import parse_param, points
@@ -140,15 +140,7 @@ def _assemble(out, chunk_dir, keys):
     frames = [pd.read_parquet(chunk_dir / f"{k}.parquet", engine="pyarrow") for k in keys]
     table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
     table = table.sort_values(["design_index", "theta_index"], kind="stable").reset_index(drop=True)
-    path = out / "table.parquet"
-    fd, tmp = tempfile.mkstemp(prefix=".table.", suffix=".tmp", dir=out)
-    os.close(fd)
-    try:
-        table.to_parquet(tmp, engine="pyarrow", index=False)
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
+    _write_atomic(table, out / "table.parquet")
     return table
 
 

@@ -152,24 +152,26 @@ TRANSLATE_KEYS = {"vector"}
 FORCE_KEYS = {"side", "indices", "all", "cells", "vector", "density"}
 
 
-def _check_keys(table, allowed, where):
+# the scene-file validators, shared with the plate's scenes (which raise PlateError)
+def check_keys(table, allowed, where, error=SceneError):
     if not isinstance(table, dict):
-        raise SceneError(f"{where} must be a table, got {type(table).__name__}")
+        raise error(f"{where} must be a table, got {type(table).__name__}")
     unknown = sorted(set(table) - allowed)
     if unknown:
-        raise SceneError(f"unknown key {unknown[0]!r} in {where}; allowed: {', '.join(sorted(allowed))}")
+        raise error(f"unknown key {unknown[0]!r} in {where}; allowed: {', '.join(sorted(allowed))}")
 
 
-def _number(value, where):
+def finite_number(value, where, error=SceneError):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise SceneError(f"{where} must be a finite number, got {value!r}")
+        raise error(f"{where} must be a finite number, got {value!r}")
     return float(value)
 
 
-def _vector(value, where):
+def vector3(value, where, error=SceneError):
     if not (isinstance(value, list) and len(value) == 3):
-        raise SceneError(f"{where} must be a list of 3 numbers, got {value!r}")
-    return np.array([_number(v, where) for v in value])
+        raise error(f"{where} must be a list of 3 numbers, got {value!r}")
+    return np.array([finite_number(v, where, error) for v in value])
+
 
 
 def _count(value, where, low=0):
@@ -201,15 +203,15 @@ def _clamp_from_spec(pattern, y0, spec, k):
     motion = None
     if "rotate" in spec or "translate" in spec:
         rot, tr = spec.get("rotate", {}), spec.get("translate", {})
-        _check_keys(rot, ROTATE_KEYS, f"{where}.rotate")
-        _check_keys(tr, TRANSLATE_KEYS, f"{where}.translate")
+        check_keys(rot, ROTATE_KEYS, f"{where}.rotate")
+        check_keys(tr, TRANSLATE_KEYS, f"{where}.translate")
         centre = rot.get("centre", "centroid")
-        centre = y0[mask].mean(axis=0) if centre == "centroid" else _vector(centre, f"{where}.rotate.centre")
-        angle = _number(rot.get("angle", 0.0), f"{where}.rotate.angle")
-        axis = _vector(rot["axis"], f"{where}.rotate.axis") if "axis" in rot else None
+        centre = y0[mask].mean(axis=0) if centre == "centroid" else vector3(centre, f"{where}.rotate.centre")
+        angle = finite_number(rot.get("angle", 0.0), f"{where}.rotate.angle")
+        axis = vector3(rot["axis"], f"{where}.rotate.axis") if "axis" in rot else None
         if angle != 0.0 and axis is None:
             raise SceneError(f"{where}.rotate needs an axis")
-        motion = bc.Motion(axis, angle, centre, _vector(tr["vector"], f"{where}.translate.vector") if "vector" in tr else None)
+        motion = bc.Motion(axis, angle, centre, vector3(tr["vector"], f"{where}.translate.vector") if "vector" in tr else None)
     return bc.Clamp(mask, motion, where)
 
 
@@ -219,8 +221,8 @@ def _force_from_spec(pattern, spec, k):
     if ("vector" in spec) == ("density" in spec):
         raise SceneError(f"{where} needs exactly one of vector (point force per vertex) or density (per unit area)")
     if "vector" in spec:
-        return bc.point_force(pattern, mask, _vector(spec["vector"], f"{where}.vector"))
-    return bc.distributed_force(pattern, _vector(spec["density"], f"{where}.density"), mask)
+        return bc.point_force(pattern, mask, vector3(spec["vector"], f"{where}.vector"))
+    return bc.distributed_force(pattern, vector3(spec["density"], f"{where}.density"), mask)
 
 
 def load_scene_file(path):
@@ -233,7 +235,7 @@ def load_scene_file(path):
         raise SceneError(f"scene file {path} does not exist") from exc
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise SceneError(f"scene file {path} is not valid TOML: {exc}") from exc
-    _check_keys(data, TOP_KEYS, f"scene file {path.name}")
+    check_keys(data, TOP_KEYS, f"scene file {path.name}")
     settings = {}
     if "design" in data:
         if not isinstance(data["design"], str):
@@ -250,15 +252,15 @@ def load_scene_file(path):
             raise SceneError(f"cells must be [M, N], got {c!r}")
         settings["cells"] = [_count(v, "cells", 3) for v in c]
     model = data.get("model", {})
-    _check_keys(model, MODEL_KEYS, "[model]")
+    check_keys(model, MODEL_KEYS, "[model]")
     for key in ("alpha_s", "alpha_f"):
         if key in model:
-            settings[key] = _number(model[key], f"model.{key}")
+            settings[key] = finite_number(model[key], f"model.{key}")
     if "bending_hessian" in model:
         h = model["bending_hessian"]
         if not (isinstance(h, list) and len(h) == 3):
             raise SceneError(f"model.bending_hessian must be [H11, H12, H22], got {h!r}")
-        settings["bending_hessian"] = [_number(v, "model.bending_hessian") for v in h]
+        settings["bending_hessian"] = [finite_number(v, "model.bending_hessian") for v in h]
     if "fold_convention" in model:
         settings["fold_convention"] = model["fold_convention"]
     clamps = data.get("clamp", [])
@@ -266,13 +268,13 @@ def load_scene_file(path):
     if not isinstance(clamps, list) or not clamps:
         raise SceneError("a scene file needs at least one [[clamp]] table (otherwise every rigid motion is free)")
     for k, c in enumerate(clamps):
-        _check_keys(c, CLAMP_KEYS, f"clamp[{k}]")
+        check_keys(c, CLAMP_KEYS, f"clamp[{k}]")
         if "side" in c and c["side"] not in bc.SIDES:
             raise SceneError(f"unknown side {c['side']!r} in clamp[{k}]; sides are {', '.join(bc.SIDES)}")
     if not isinstance(forces, list):
         raise SceneError("force must be an array of tables ([[force]])")
     for k, f in enumerate(forces):
-        _check_keys(f, FORCE_KEYS, f"force[{k}]")
+        check_keys(f, FORCE_KEYS, f"force[{k}]")
         if "side" in f and f["side"] not in bc.SIDES:
             raise SceneError(f"unknown side {f['side']!r} in force[{k}]; sides are {', '.join(bc.SIDES)}")
     steps = data.get("load_steps")
@@ -282,15 +284,15 @@ def load_scene_file(path):
     for k, c in enumerate(clamps):
         for sub, keys in (("rotate", ROTATE_KEYS), ("translate", TRANSLATE_KEYS)):
             t = c.get(sub, {})
-            _check_keys(t, keys, f"clamp[{k}].{sub}")
+            check_keys(t, keys, f"clamp[{k}].{sub}")
             for name, val in t.items():
                 if name == "centre" and val == "centroid":
                     continue
-                (_vector if isinstance(val, list) else _number)(val, f"clamp[{k}].{sub}.{name}")
+                (vector3 if isinstance(val, list) else finite_number)(val, f"clamp[{k}].{sub}.{name}")
     for k, f in enumerate(forces):
         for name in ("vector", "density"):
             if name in f:
-                _vector(f[name], f"force[{k}].{name}")
+                vector3(f[name], f"force[{k}].{name}")
     return ScenePlan("file", 0.0, clamps, forces, steps), settings
 
 

@@ -9,13 +9,12 @@ residual (v'.v)(u0~.II u0~) + (u'.u)(v0~.II v0~).
 from __future__ import annotations
 
 import json
-import os
 import pathlib
-import tempfile
 
 import numpy as np
 
 from origami_sym.errors import PlateError
+from origami_sym.outputs import atomic_write_with
 
 
 def _vertex_jet(disc, U):
@@ -99,20 +98,6 @@ def summary(res):
     return out
 
 
-def _atomic(path, write):
-    path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_vtu(res, path):
     try:
         import meshio
@@ -125,7 +110,7 @@ def write_vtu(res, path):
             "theta": f["theta"], "gauss_curvature": f["gauss_curvature"],
             "metric_residual": f["metric_residual"], "coupling_residual": f["coupling_residual"]}
     mesh = meshio.Mesh(points, [("triangle", m.t.T.astype(np.int64))], point_data=data)
-    return _atomic(path, lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
+    return atomic_write_with(path, lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
 
 
 def write_json(res, path):
@@ -135,7 +120,7 @@ def write_json(res, path):
         with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
 
-    return _atomic(path, w)
+    return atomic_write_with(path, w)
 
 
 def plot(res, path):
@@ -181,7 +166,7 @@ def plot(res, path):
     ax2.set_ylabel("x2")
     fig.colorbar(tc, ax=ax2, shrink=0.8, label="theta")
     fig.tight_layout()
-    out = _atomic(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png", metadata={"Software": None}))
+    out = atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png", metadata={"Software": None}))
     plt.close(fig)
     return out
 

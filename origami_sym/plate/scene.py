@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from origami_sym.equilibrium.scene import check_keys, finite_number, vector3
 from origami_sym.errors import PlateError
 
 BUILTIN = ("bend", "twist", "stretch", "recovery")
@@ -86,9 +87,7 @@ class Scene:
 
 
 def _finite(value, where):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise PlateError(f"{where} must be a finite number, got {value!r}")
-    return float(value)
+    return finite_number(value, where, PlateError)
 
 
 def builtin(kind, angle=None, mode="bend"):
@@ -108,17 +107,11 @@ def builtin(kind, angle=None, mode="bend"):
 
 
 def _check_keys(table, allowed, where):
-    if not isinstance(table, dict):
-        raise PlateError(f"{where} must be a table, got {type(table).__name__}")
-    unknown = sorted(set(table) - allowed)
-    if unknown:
-        raise PlateError(f"unknown key {unknown[0]!r} in {where}; allowed: {', '.join(sorted(allowed))}")
+    return check_keys(table, allowed, where, PlateError)
 
 
 def _vector(value, where):
-    if not (isinstance(value, list) and len(value) == 3):
-        raise PlateError(f"{where} must be a list of 3 numbers, got {value!r}")
-    return np.array([_finite(v, where) for v in value])
+    return vector3(value, where, PlateError)
 
 
 def load_scene_file(path):

@@ -9,19 +9,24 @@ from origami_sym.cli.common import add_json, print_json
 def add_parser(sub):
     p = sub.add_parser("plate", help="solve the effective plate (eq:finalEnergyForm) under a load case")
     p.add_argument("design", metavar="DESIGN")
-    p.add_argument("--scene", default="bend", metavar="bend|twist|stretch|recovery|FILE.toml")
+    p.add_argument("--scene", default="bend", metavar="bend|twist|stretch|recovery|FILE.toml",
+                   help="the load case, in the scene vocabulary of `relax` (default: %(default)s)")
     p.add_argument("--angle", type=float, default=None,
                    help="bend / twist angle (radians; default 0.3) or stretch strain (default 0.02)")
     p.add_argument("--mode", choices=("bend", "twist", "mixed"), default="bend",
-                   help="--scene recovery: the Appendix C soft mode imposed on the boundary")
+                   help="--scene recovery: the Appendix C soft mode imposed on the boundary (default: %(default)s)")
     p.add_argument("--mesh", type=int, default=4, metavar="N", help="N x N cells of two triangles (default 4)")
-    p.add_argument("--mesh-kind", choices=("parallelogram", "rectangle", "disk"), default="parallelogram")
+    p.add_argument("--mesh-kind", choices=("parallelogram", "rectangle", "disk"), default="parallelogram",
+                   help="parallelogram along (u0, v0), rectangle, or disk (default: %(default)s)")
     p.add_argument("--size", type=float, nargs=2, default=None, metavar=("L1", "L2"),
                    help="domain eta in [0, L1] x [0, L2] in units of u0~, v0~ (default 4 4)")
     p.add_argument("--delta", type=float, default=1e-4, help="metric penalty 1/delta (default 1e-4)")
     p.add_argument("--delta-coupling", type=float, default=None, help="coupling penalty (default: --delta)")
-    p.add_argument("--regularization", choices=("plate", "simple"), default="plate")
-    p.add_argument("--load-steps", type=int, default=None)
+    p.add_argument("--regularization", choices=("plate", "simple"), default="plate",
+                   help="plate: eq:finalEnergyForm with the corrected moduli; simple: the anchor's simplified "
+                        "regularization (docs/plate/model.md) (default: %(default)s)")
+    p.add_argument("--load-steps", type=int, default=None, metavar="N",
+                   help="load steps (default: chosen from the load)")
     p.add_argument("--out", default=None, metavar="DIR", help="write DIR/plate.vtu, plate.json, plate.png")
     add_json(p, "the summary")
     p.set_defaults(run=run)

@@ -16,22 +16,26 @@ def add_parser(sub):
                    help="DESIGN (as eval) or FILE.fold; may come from the scene file instead")
     p.add_argument("--scene", default="recovery", metavar="recovery|bend|twist|FILE.toml",
                    help="recovery: relax the recovery sequence inside a clamped one-cell boundary strip; "
-                        "bend/twist: clamp/move the sides normal to u0 by --angle; or a TOML scene file")
-    p.add_argument("--mode", default="bend", choices=("bend", "twist", "mixed"), help="soft mode of --scene recovery")
-    p.add_argument("--angle", type=float, default=0.2, metavar="PHI", help="bend/twist angle in radians")
-    p.add_argument("--levels", type=int, nargs="+", default=[3], metavar="K", help="l = 2^-K")
+                        "bend/twist: clamp/move the sides normal to u0 by --angle; or a TOML scene file (default: %(default)s)")
+    p.add_argument("--mode", default="bend", choices=("bend", "twist", "mixed"),
+                   help="soft mode of --scene recovery (default: %(default)s)")
+    p.add_argument("--angle", type=float, default=0.2, metavar="PHI", help="bend/twist angle in radians (default: %(default)s)")
+    p.add_argument("--levels", type=int, nargs="+", default=[3], metavar="K", help="l = 2^-K (default: %(default)s)")
     p.add_argument("--cells", type=int, nargs=2, default=None, metavar=("M", "N"),
                    help="bend/twist: cells of the sheet (default 4/l - 1 each)")
     p.add_argument("--load-steps", type=int, default=None, metavar="N",
                    help="load steps (default: one per 0.05 rad of prescribed rotation)")
     p.add_argument("--fold-convention", choices=("both", "each"), default="both",
-                   help="both: fold energy only where beta and gamma exist (eq:foldBarHinge); each: every angle counts")
-    p.add_argument("--alpha-s", type=float, default=-3.0, help="stretching exponent, in (-4, -2)")
-    p.add_argument("--alpha-f", type=float, default=1.0, help="fold exponent, > 0")
+                   help="both: fold energy only where beta and gamma exist (eq:foldBarHinge); each: every angle "
+                        "counts (default: %(default)s)")
+    p.add_argument("--alpha-s", type=float, default=-3.0, help="stretching exponent, in (-4, -2) (default: %(default)s)")
+    p.add_argument("--alpha-f", type=float, default=1.0, help="fold exponent, > 0 (default: %(default)s)")
     add_hessian(p)
-    p.add_argument("--gtol", type=float, default=1e-10, help="gradient tolerance relative to the initial gradient")
+    p.add_argument("--gtol", type=float, default=1e-10,
+                   help="gradient tolerance relative to the initial gradient (default: %(default)s)")
     p.add_argument("--solver", choices=("superlu", "pardiso"), default="superlu",
-                   help="sparse direct solver of the Newton steps (pardiso: optional extra origami-sym[pardiso])")
+                   help="sparse direct solver of the Newton steps (pardiso: optional extra origami-sym[pardiso]) "
+                        "(default: %(default)s)")
     add_json(p)
     p.add_argument("--out", default=None, metavar="DIR",
                    help="write reference_<K>.fold, initial_<K>.fold, relaxed_<K>.fold, table.md, table.json, plots")

@@ -27,23 +27,26 @@ def add_parser(sub):
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("family", metavar="FAMILY", help='e.g. "miura(l=1, w=W, alpha=A, fold=F)"')
     p.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
-                   help="NAME=LO:HI:N (grid), NAME=V1,V2,.. or NAME=V; with --samples, NAME=LO:HI is a range")
+                   help="NAME=LO:HI:N (grid), NAME=V1,V2,.. or NAME=V; with --samples, NAME=LO:HI is a range; repeat "
+                        "for each free parameter (default: none)")
     p.add_argument("--samples", type=int, default=None, metavar="N", help="N seeded random points instead of a grid")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help="seed of --samples (default: %(default)s)")
     p.add_argument("--theta", nargs="+", type=float, default=None, metavar="T", help="absolute theta values")
     p.add_argument("--theta-fraction", nargs="+", type=float, default=[], metavar="F",
-                   help="theta = theta- + F (theta+ - theta-)")
-    p.add_argument("--quantity", "-q", nargs="+", default=[], metavar="NAME", help="extra columns (eval names)")
+                   help="theta = theta- + F (theta+ - theta-) (default: %(default)s)")
+    p.add_argument("--quantity", "-q", nargs="+", default=[], metavar="NAME",
+                   help="extra columns (eval names) (default: none)")
     p.add_argument("--verify", action="store_true", help="the exact identity tier per design (slow)")
     p.add_argument("--soft-mode", default=None, choices=("bend", "twist", "mixed"),
                    help="energy and checks of the standard soft mode of this kind per design (slow)")
-    p.add_argument("--out", "-o", default="sweep_out", metavar="DIR")
+    p.add_argument("--out", "-o", default="sweep_out", metavar="DIR",
+                   help="table.parquet, atlas figures, summary.json and chunks/ go here (default: %(default)s)")
     p.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: one per core; 0: serial)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="an existing Dask scheduler")
     p.add_argument("--chunk-size", type=int, default=256, help="designs per chunk (default 256)")
     p.add_argument("--resume", action="store_true", help="continue the sweep in DIR, skipping completed chunks")
-    p.add_argument("--no-figures", action="store_true")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-figures", action="store_true", help="skip the atlas figures")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json(p, "the summary")
     p.set_defaults(run=run)
 

@@ -34,11 +34,13 @@ class SweepError(OrigamiSymError, ValueError):
 
 
 def require(module, extra="sweep"):
-    try:
-        return __import__(module)
-    except ImportError:
+    """A one-line error naming the extra when the optional dependency ``module`` is missing (the
+    caller imports it by its fixed name: no module is imported from a computed name here)."""
+    import importlib.util
+
+    if importlib.util.find_spec(module) is None:
         raise SweepError(f"origami-sym sweep needs the optional dependency '{module}': "
-                         f"pip install 'origami-sym[{extra}]'") from None
+                         f"pip install 'origami-sym[{extra}]'")
 
 
 def chunks(points: dict, config: EvalConfig, chunk_size: int) -> list:

@@ -27,7 +27,7 @@ import tracemalloc
 
 import numpy as np
 
-from origami_sym.plate.output import second_form
+from origami_sym.plate.output import surface_stats
 from origami_sym.plate.solve import solve_plate
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -37,27 +37,6 @@ DESIGNS = {"miura": "miura()", "eggbox": "eggbox()",
 SCENES = {"bend": 0.5, "twist": 0.4}
 ELL, CELLS = 0.125, 31
 MESHES = (4,)  # one mesh (machine time); its discretization error is not separated here
-
-
-def plate_stats(res, ell=ELL, cells=CELLS):
-    f = res.fields
-    pm = res.pmesh
-    eta = pm.eta(f["x"])
-    L = cells * ell
-    inner = np.all((eta >= 2 * ell - 1e-12) & (eta <= L - 2 * ell + 1e-12), axis=0)
-    disc = res.disc
-    from origami_sym.plate.output import _vertex_jet
-
-    _, F, H, _ = _vertex_jet(disc, res.U)
-    II = second_form(F, H)
-    I = np.einsum("ian,ibn->abn", F, F)
-    u0, v0 = pm.U[:, 0], pm.U[:, 1]
-    q = lambda A, p: np.einsum("a,abn,b->n", p, A, p)  # noqa: E731
-    k_u, k_v = q(II, u0) / q(I, u0), q(II, v0) / q(I, v0)
-    K = f["gauss_curvature"][inner]
-    return {"K_median": float(np.median(K)), "K_fraction_negative": float(np.mean(K < 0)),
-            "k_u_median": float(np.median(k_u[inner])), "k_v_median": float(np.median(k_v[inner])),
-            "vertices_used": int(inner.sum())}
 
 
 def relax_table(design, scene):
@@ -94,7 +73,7 @@ def plate_case(design, scene, mesh, delta, memory=False):
     return {"converged": r.converged, "newton": r.newton_iterations, "dofs": r.dofs, "seconds": seconds,
             "peak_MB": peak / 2 ** 20 if memory else None,
             "E": {"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"], "total": e["total"]},
-            "theta_range": [float(r.fields["theta"].min()), float(r.fields["theta"].max())], **plate_stats(r)}, r
+            "theta_range": [float(r.fields["theta"].min()), float(r.fields["theta"].max())], **surface_stats(r, ELL, CELLS)}, r
 
 
 def distance_eggbox_twist(plate_result):

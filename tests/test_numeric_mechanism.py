@@ -7,21 +7,17 @@ reference is always the exact tower evaluated with mpmath at >= 50 digits at the
 (float) theta. The endpoint bounds are justified in docs/accuracy-endpoints.md.
 """
 
-import os
-import sys
 
 import mpmath
 import numpy as np
 import pytest
 import sympy as sp
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), os.pardir, "benchmarks"))
-import endpoint_accuracy as ea  # noqa: E402
-
 from origami_sym.designs import Design, miura  # noqa: E402
 from origami_sym.errors import IntervalError  # noqa: E402
 from origami_sym.kinematics import numeric  # noqa: E402
 from origami_sym.kinematics.numeric import MechanismState, NumericMechanism  # noqa: E402
+from origami_sym.testing import endpoints as ea
 
 EPS = ea.EPS
 DESIGNS = list(ea.DESIGNS)  # miura, eggbox, generic (Euclidean), non-Euclidean, branch-loss

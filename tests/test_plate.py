@@ -283,17 +283,13 @@ def test_eggbox_twist_against_bar_and_hinge_at_l_quarter():
     (eq:signGC, pure twist), the Gauss-curvature medians within a factor 1.5 of each other
     (measured 1.10), the plate's total energy 1 - 4 times the bar-and-hinge energy (measured 2.6:
     the relaxed plate is stiffer at this l)."""
-    import sys as _sys
-
     from origami_sym.equilibrium import run_relax
-
-    _sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1] / "benchmarks"))
-    from plate_vs_barhinge import plate_stats
+    from origami_sym.plate.output import surface_stats
 
     lv = run_relax("eggbox()", "twist", angle=0.4, levels=(2,))["levels"][0]
     es = lv["effective_surface"]
     r = solve_plate("eggbox()", "twist", mesh=3, angle=0.4, delta=0.25, size=(3.75, 3.75), load_steps=4)
-    st = plate_stats(r, ell=0.25, cells=15)
+    st = surface_stats(r, ell=0.25, cells=15)
     assert lv["converged"] and r.converged
     assert es["gauss_curvature_fraction_negative"] >= 0.9 and st["K_fraction_negative"] >= 0.9
     ratio_K = st["K_median"] / es["gauss_curvature_median"]

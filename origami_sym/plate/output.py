@@ -178,3 +178,25 @@ def write_outputs(res, out_dir):
     out_dir.mkdir(parents=True, exist_ok=True)
     return [write_vtu(res, out_dir / "plate.vtu"), write_json(res, out_dir / "plate.json"),
             plot(res, out_dir / "plate.png")]
+
+
+def surface_stats(res, ell, cells):
+    """Curvature statistics of a plate solution on the cells at least two cells from the boundary of a
+    ``cells`` x ``cells`` sheet of cell size ``ell`` (what the bar-and-hinge comparison reads):
+    the Gauss-curvature median and negative fraction, and the normal curvatures along u0 and v0."""
+    f = res.fields
+    pm = res.pmesh
+    eta = pm.eta(f["x"])
+    L = cells * ell
+    inner = np.all((eta >= 2 * ell - 1e-12) & (eta <= L - 2 * ell + 1e-12), axis=0)
+    disc = res.disc
+    _, F, H, _ = _vertex_jet(disc, res.U)
+    II = second_form(F, H)
+    I = np.einsum("ian,ibn->abn", F, F)
+    u0, v0 = pm.U[:, 0], pm.U[:, 1]
+    q = lambda A, p: np.einsum("a,abn,b->n", p, A, p)  # noqa: E731
+    k_u, k_v = q(II, u0) / q(I, u0), q(II, v0) / q(I, v0)
+    K = f["gauss_curvature"][inner]
+    return {"K_median": float(np.median(K)), "K_fraction_negative": float(np.mean(K < 0)),
+            "k_u_median": float(np.median(k_u[inner])), "k_v_median": float(np.median(k_v[inner])),
+            "vertices_used": int(inner.sum())}

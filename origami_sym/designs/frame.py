@@ -15,6 +15,8 @@ import sympy as sp
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
 from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Tower
+from origami_sym.algebra.vec3 import cross as _cross
+from origami_sym.algebra.vec3 import dot as _dot
 from origami_sym.errors import DesignError
 
 
@@ -24,14 +26,6 @@ def canonical(expr):
     if expr.has(sp.Float):
         return expr
     return sp.expand(to_tower(expr, Tower(MAX_CONSTANT_LEVELS)).to_sympy())
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def to_bravais_frame(t_r):

@@ -26,15 +26,8 @@ from functools import cached_property
 
 from origami_sym.algebra.numbers import numeric_sign, to_tower
 from origami_sym.algebra.tower import MAX_CONSTANT_LEVELS, Tower
+from origami_sym.algebra.vec3 import cross, dot
 from origami_sym.designs.design import TRIPLES, Design
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def scale(c, a):

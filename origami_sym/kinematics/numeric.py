@@ -48,6 +48,8 @@ import mpmath
 import numpy as np
 import sympy as sp
 
+from origami_sym.algebra.vec3 import cross_last as cross
+from origami_sym.algebra.vec3 import dot_last as dot
 from origami_sym.designs.design import Design
 from origami_sym.errors import DesignError, IntervalError
 
@@ -96,16 +98,6 @@ class _MP:
 
 
 # -- vector helpers (trailing axis 3; works for float and object arrays) ------------------
-def dot(a, b):
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
-
-
-def cross(a, b):
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
-
-
 def _col(s):
     return s[..., None]
 

@@ -41,6 +41,8 @@ import mpmath
 import sympy as sp
 from sympy.core.function import ArgumentIndexError
 
+from origami_sym.algebra.vec3 import cross as _cross
+from origami_sym.algebra.vec3 import dot as _dot
 from origami_sym.designs.design import Design
 from origami_sym.errors import DesignError
 
@@ -159,14 +161,6 @@ def _sign(x) -> int:
 
 def _vec(xs):
     return [_clean(x) for x in xs]
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def _lin(*terms):

@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from origami_sym.algebra.vec3 import dot_last as _dot
 from origami_sym.errors import OrigamiSymError
 
 
@@ -48,8 +49,6 @@ class AuxiliarySolveError(OrigamiSymError, ValueError):
     coefficients that reach c(theta) = 0 and for a failed ODE integration."""
 
 
-def _dot(a, b):
-    return np.einsum("...i,...i", a, b)
 
 
 def local_coefficients(f, a, b, lam=0.0):

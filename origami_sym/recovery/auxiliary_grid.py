@@ -117,6 +117,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.polynomial import chebyshev as npcheb
 
+from origami_sym.algebra.vec3 import skew as _skew
 from origami_sym.recovery.auxiliary import AuxiliarySolveError
 
 FIELDS = ("delta", "omega", "xi")
@@ -175,12 +176,6 @@ class DiscreteSolution:
     rank: int
     scale: float
     alpha: tuple | None = None
-
-
-def _skew(w):
-    z = np.zeros(w.shape[:-1])
-    return np.stack([np.stack([z, -w[..., 2], w[..., 1]], -1), np.stack([w[..., 2], z, -w[..., 0]], -1),
-                     np.stack([-w[..., 1], w[..., 0], z], -1)], -2)
 
 
 def _check_nodal(name, arr, shape):

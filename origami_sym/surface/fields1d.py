@@ -27,6 +27,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from origami_sym.algebra.vec3 import skew as _skew
 from origami_sym.surface.reconstruct import _qmul_pure, quat_to_rot
 
 _NEEDED = ("omega_u0", "omega_v0", "u", "v")
@@ -106,12 +107,6 @@ class Lines:
             sub = out[index]
             sub[...] = self.block(self.prepare(a, lines), lines, 0, sub.shape[0])
         return out.reshape(self.shape + a.shape[1:])
-
-
-def _skew(w):
-    z = np.zeros(w.shape[:-1])
-    return np.stack([np.stack([z, -w[..., 2], w[..., 1]], -1), np.stack([w[..., 2], z, -w[..., 0]], -1),
-                     np.stack([-w[..., 1], w[..., 0], z], -1)], -2)
 
 
 def _series_coefficients(tau, a):

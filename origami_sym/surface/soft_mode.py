@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from origami_sym.algebra.vec3 import skew as _skew
 from origami_sym.surface.coefficients import Coefficients
 from origami_sym.surface.modes import (
     SoftModeError,
@@ -31,12 +32,6 @@ from origami_sym.surface.modes import (
     solve_profile_reduced,
 )
 from origami_sym.surface.reconstruct import ChebProfile, Domain, FrameIntegrator
-
-
-def _skew(w):
-    z = np.zeros_like(w[..., 0])
-    return np.stack([np.stack([z, -w[..., 2], w[..., 1]], -1), np.stack([w[..., 2], z, -w[..., 0]], -1),
-                     np.stack([-w[..., 1], w[..., 0], z], -1)], -2)
 
 
 @dataclass

@@ -20,7 +20,7 @@ import numpy as np
 import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
-from origami_sym.surface.output import compute_mode
+from origami_sym.surface.presets import compute_mode
 
 R = sp.Rational
 GENERIC = vectors([1, R(-1, 2), 0], [R(1, 3), 1, R(1, 2)], [-1, R(-1, 2), 0], [0, -1, R(1, 2)])

@@ -130,7 +130,7 @@ def worker(level, ansatz):
     """One level in this process; prints one JSON line."""
     from origami_sym.designs import miura
     from origami_sym.recovery import sequence as recovery
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     kwargs = {} if ansatz == "default" else {"ansatz": ansatz}
     if ansatz != "default" and "ansatz" not in inspect.signature(recovery.recover).parameters:

@@ -34,7 +34,7 @@ def _setup(level):
     from origami_sym.equilibrium.assembly import System
     from origami_sym.equilibrium.boundary import strip
     from origami_sym.recovery.sequence import recover
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     mode = compute_mode(parse_design("miura()"), "bend", n=(21, 21))
     row = recover(mode, 2.0 ** -level, model=BarHingeModel(), ansatz="corrected", keep=True)

@@ -176,8 +176,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 INLINE = "inline" in matplotlib.get_backend()
 
 from origami_sym.designs import eggbox, miura, vectors  # noqa: E402
-from origami_sym.surface.output import compute_mode, run_checks  # noqa: E402
+from origami_sym.surface.checks import run_checks  # noqa: E402
 from origami_sym.surface.plotting import modes_figure, save_figure  # noqa: E402
+from origami_sym.surface.presets import compute_mode  # noqa: E402
 
 R = sp.Rational
 GENERIC = vectors([1, R(-1, 2), 0], [R(1, 3), 1, R(1, 2)], [-1, R(-1, 2), 0], [0, -1, R(1, 2)])

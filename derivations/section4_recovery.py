@@ -114,7 +114,7 @@ print("closed form solves omega x w + xi w' = r exactly, with omega.w = 0; omega
 # The rank condition: w.w' = b^2 u.u' + a^2 v.v' - ab (u.v' + v.u'), and (u.v)' = 0 along the
 # mechanism (the orthogonality-type identity of Sec. 3; `origami-sym verify` proves it per
 # design), so w.w' = b^2 p + a^2 q = -A c(theta) with c(theta) of eq:theODEForExamples as used
-# by `origami_sym/surface/modes.py`. The auxiliary system is solvable exactly where the 1D
+# by `origami_sym/surface/profile_ode.py`. The auxiliary system is solvable exactly where the 1D
 # surface theory is (c(theta) != 0).
 
 # %%
@@ -137,7 +137,7 @@ from origami_sym.kinematics.numeric import NumericMechanism  # noqa: E402
 from origami_sym.recovery.auxiliary import Auxiliary1D  # noqa: E402
 from origami_sym.recovery.sequence import fitted_order, recover  # noqa: E402
 from origami_sym.surface.fields1d import LineFields  # noqa: E402
-from origami_sym.surface.output import compute_mode  # noqa: E402
+from origami_sym.surface.presets import compute_mode  # noqa: E402
 
 levels = [2.0**-k for k in (3, 4, 5)]
 modes = {}

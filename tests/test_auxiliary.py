@@ -11,7 +11,7 @@ from origami_sym.recovery.auxiliary import Auxiliary1D, AuxiliarySolveError, alg
 from origami_sym.recovery.construct import cellwise_points, gaps
 from origami_sym.recovery.sequence import cell_fields, fitted_order, pattern_in_domain, recover
 from origami_sym.surface.fields1d import LineFields
-from origami_sym.surface.output import compute_mode
+from origami_sym.surface.presets import compute_mode
 
 
 @pytest.fixture(scope="module", params=["miura", "eggbox", "generic"])

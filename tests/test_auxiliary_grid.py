@@ -212,7 +212,7 @@ def test_custom_weight_sobolev_alternative():
 @pytest.fixture(scope="module", params=["miura", "eggbox"])
 def bend_mode(request):
     from origami_sym.designs import eggbox, miura
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     return compute_mode({"miura": miura, "eggbox": eggbox}[request.param](), "bend", n=(21, 21))
 
@@ -350,7 +350,7 @@ def test_grid_auxiliary_fields_give_the_corrected_orders(name, paper_miura, pape
     different gauge than the 1D ODE of recovery.auxiliary): gaps O(l^3) before averaging and
     strains O(l^2), as with the 1D solution."""
     from origami_sym.recovery.sequence import fitted_order, recover
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     mode = compute_mode({"miura": paper_miura, "eggbox": paper_eggbox}[name], "bend", n=(21, 21))
     grid = AuxiliaryGrid.from_mode(mode, n=(17, 17))

@@ -151,7 +151,7 @@ def test_soft_mode_bad_options_are_named_before_any_work(capsys, tmp_path, argv,
 
 @pytest.mark.parametrize("where", ["", "file", "file/sub", "/proc/x"])
 def test_output_locations_are_refused_before_computing(capsys, tmp_path, monkeypatch, where):
-    import origami_sym.surface.output as output
+    import origami_sym.surface.presets as output
 
     def no_work(*args, **kwargs):
         raise AssertionError("computed before checking the output location")
@@ -196,7 +196,7 @@ def test_soft_mode_replaces_only_its_own_files_and_says_so(capsys, tmp_path):
 
 
 def test_failed_soft_mode_leaves_the_old_directory_untouched(capsys, tmp_path, monkeypatch):
-    import origami_sym.surface.output as output
+    import origami_sym.surface.presets as output
 
     out = tmp_path / "mode"
     out.mkdir()
@@ -213,7 +213,7 @@ def test_failed_soft_mode_leaves_the_old_directory_untouched(capsys, tmp_path, m
 
 
 def test_failed_soft_mode_into_a_new_directory_leaves_nothing(capsys, tmp_path, monkeypatch):
-    import origami_sym.surface.output as output
+    import origami_sym.surface.presets as output
 
     def broken(mode, path):
         raise OSError(28, "No space left on device", str(path))

@@ -15,7 +15,7 @@ import pytest
 
 from origami_sym.recovery.sequence import fitted_order, recover
 from origami_sym.surface.fields1d import LineFields
-from origami_sym.surface.output import compute_mode
+from origami_sym.surface.presets import compute_mode
 
 LEVELS = [2.0**-k for k in range(3, 7)]
 

@@ -26,7 +26,7 @@ from origami_sym.surface.fields1d import LineFields, Lines
 @pytest.fixture(scope="module")
 def mode():
     from origami_sym.designs import miura
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     return compute_mode(miura(), "bend", n=(21, 21))
 

@@ -170,7 +170,7 @@ def test_bad_scene_files_give_one_line_errors(tmp_path, text, message):
 def test_recovery_relaxation_lowers_the_constructed_energy(paper_miura):
     """Item 5: E_relaxed <= E_constructed (here at l = 2^-3 for the Miura bend mode)."""
     from origami_sym.equilibrium.recovery_scene import recovery_level
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     mode = compute_mode(paper_miura, "bend", n=(21, 21))
     r = recovery_level(mode, 3, BarHingeModel())

@@ -1,6 +1,6 @@
 """Soft modes of the effective surface theory (issue 5): solver, reconstruction, checks, energy.
 
-Tolerances are those of origami_sym.surface.output.TOLERANCES (stated there and in checks.json).
+Tolerances are those of origami_sym.surface.presets.TOLERANCES (stated there and in checks.json).
 Independent references: the exact derivation graph at 40 digits (coefficients, K_u0, K_v0),
 finite differences of the numeric mechanism (second derivatives), the reduced route
 eq:tauKappaAnalytical/eq:finalODE vs the general eq:theODEForExamples, finite differences of
@@ -14,9 +14,10 @@ import pytest
 import sympy as sp
 
 from origami_sym.designs import eggbox, miura, vectors
+from origami_sym.surface.checks import TOLERANCES, run_checks
 from origami_sym.surface.coefficients import Coefficients, m_matrix, m_matrix_printed
-from origami_sym.surface.modes import SoftModeError, constants_from_initial, solve_profile, solve_profile_reduced
-from origami_sym.surface.output import TOLERANCES, compute_mode, run_checks
+from origami_sym.surface.presets import compute_mode
+from origami_sym.surface.profile_ode import SoftModeError, constants_from_initial, solve_profile, solve_profile_reduced
 from origami_sym.surface.reconstruct import Domain
 
 R = sp.Rational

@@ -129,7 +129,7 @@ def soft_mode(d: Design, kind: str = "bend", **options: Any) -> SoftMode:
     kappa0, tau0`` at s = 0 (default: the preset of ``kind``), ``domain``, ``rtol``,
     ``reduced``. The result has ``x``, ``y_eff``, ``R_eff``, ``fields["theta"]``, and
     ``checks()`` / ``energy()`` (eq:MainLim)."""
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     opts = soft_mode_options(kind, **options)
     return compute_mode(d, opts.pop("kind"), n=opts.pop("n"), hessians=opts.pop("hessians"), **opts)
@@ -138,7 +138,7 @@ def soft_mode(d: Design, kind: str = "bend", **options: Any) -> SoftMode:
 def soft_mode_report(mode: SoftMode) -> dict:
     """The checks of a soft mode with their tolerances and verdicts, its energy, parameters and
     timings (the ``checks.json`` of ``origami-sym soft-mode``)."""
-    from origami_sym.surface.output import run_checks
+    from origami_sym.surface.checks import run_checks
 
     checks = run_checks(mode)
     checks["params"] = mode.params
@@ -152,7 +152,7 @@ def write_soft_mode(mode: SoftMode, out: str | os.PathLike, figure: bool = True,
     """Write mode.npz, checks.json (and mode.png/svg) into ``out``, staged and moved into place;
     returns (report, note) where note says what an existing directory had replaced."""
     from origami_sym.outputs import StagedDirectory
-    from origami_sym.surface.output import write_mode_files
+    from origami_sym.surface.files import write_mode_files
 
     report = report if report is not None else soft_mode_report(mode)
     with StagedDirectory(out, owned=MODE_FILES.__contains__) as stage:

@@ -8,7 +8,7 @@
   verified at the exact rational value of its (float) source vertex, placed in the Bravais frame
   exactly (the identities hold for every vertex; this makes the proof path available for any
   point); the cell records ``proved/total`` and the keys of identities that are false or error;
-* ``soft_mode``: the standard mode of that kind (``surface.output.compute_mode``): its energy
+* ``soft_mode``: the standard mode of that kind (``surface.presets.compute_mode``): its energy
   (integral of eq:Weff) and whether all its checks pass.
 
 Each design is independent: an exception is recorded in the design's ``error`` cell.
@@ -73,7 +73,8 @@ def verify_cell(design) -> str:
 
 
 def soft_mode_cells(design, kind):
-    from origami_sym.surface.output import compute_mode, run_checks
+    from origami_sym.surface.checks import run_checks
+    from origami_sym.surface.presets import compute_mode
 
     mode = compute_mode(design, kind, n=(21, 21))
     checks = run_checks(mode)

@@ -181,7 +181,7 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     keep_arrays = keep or out is not None
     if scene_name == "recovery":
         from origami_sym.equilibrium.recovery_scene import recovery_study
-        from origami_sym.surface.output import compute_mode
+        from origami_sym.surface.presets import compute_mode
 
         m = compute_mode(d, mode, n=(21, 21), hessians=bending_hessian)
         study = recovery_study(m, levels, model, fold_convention, options, keep=keep_arrays)

@@ -22,7 +22,7 @@ from origami_sym.plate import mesh as meshes
 
 
 def mode_and_mesh(design, kind, n):
-    from origami_sym.surface.output import compute_mode
+    from origami_sym.surface.presets import compute_mode
 
     mode = compute_mode(design, kind, n=(9, 9))
     dom = mode.domain

@@ -345,7 +345,7 @@ def _checked_local(f, shape):
 
 
 def mode_local_fields(mode):
-    """local_fields(x) of a 1D soft mode of :func:`origami_sym.surface.output.compute_mode`."""
+    """local_fields(x) of a 1D soft mode of :func:`origami_sym.surface.presets.compute_mode`."""
     from origami_sym.kinematics.numeric import NumericMechanism
 
     mech = NumericMechanism(mode.design)

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as npcheb
 from scipy.integrate import solve_ivp
 
-from origami_sym.surface.modes import SoftModeError
+from origami_sym.surface.profile_ode import SoftModeError
 
 
 # -- domains ---------------------------------------------------------------------------------

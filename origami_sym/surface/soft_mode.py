@@ -1,4 +1,5 @@
-"""A computed soft mode: profile + reconstruction + checks + energy.
+"""A computed soft mode (the SoftMode object): the profile ODE solution (profile_ode), the
+reconstructed surface, its checks and its energy.
 
 ``SoftMode.compute(design, ...)`` solves the 1D surface theory (Appendix C), reconstructs
 R_eff, y_eff on a domain (Theorem 2.1 normalisation), and ``checks()`` returns the numbers
@@ -24,7 +25,7 @@ import numpy as np
 
 from origami_sym.algebra.vec3 import skew as _skew
 from origami_sym.surface.coefficients import Coefficients
-from origami_sym.surface.modes import (
+from origami_sym.surface.profile_ode import (
     SoftModeError,
     constants_from_initial,
     direction_vector,

@@ -1,4 +1,4 @@
-"""One-dimensional soft modes of the effective surface theory (Appendix C).
+"""The 1D ODE of the soft modes (Appendix C): the profile theta, kappa, tau along s = x . s~.
 
 Ansatz (eq:1d-ansatz-def): theta, kappa, tau depend on s = x . s~ only. With
 a = u0~ . s~, b = v0~ . s~ the system eq:theODEForExamples reads

@@ -69,4 +69,5 @@ def test_cli_verify_float_design_states_the_reason_once(capsys):
     assert cli.main(["verify", "miura(l=0.5)", "--tier", "exact"]) == 0
     out = capsys.readouterr().out
     assert out.count("floating-point") == 1 and " error " not in out
-    assert "not applicable" in out.splitlines()[-1]
+    summary = next(line for line in out.splitlines() if " proved in " in line)  # a cache line may follow
+    assert "not applicable" in summary

@@ -196,7 +196,7 @@ def test_soft_mode_replaces_only_its_own_files_and_says_so(capsys, tmp_path):
 
 
 def test_failed_soft_mode_leaves_the_old_directory_untouched(capsys, tmp_path, monkeypatch):
-    import origami_sym.surface.presets as output
+    import origami_sym.surface.files as files
 
     out = tmp_path / "mode"
     out.mkdir()
@@ -205,7 +205,7 @@ def test_failed_soft_mode_leaves_the_old_directory_untouched(capsys, tmp_path, m
     def broken(mode, path):
         raise OSError(28, "No space left on device", str(path))
 
-    monkeypatch.setattr(output, "write_npz", broken)
+    monkeypatch.setattr(files, "write_npz", broken)
     code, _, err = run(capsys, "soft-mode", "eggbox()", "--out", str(out), "--n", "9", "9")
     assert code == common.EXIT_IO and one_line_error(err) and "No space left" in err
     assert [p.name for p in out.iterdir()] == ["checks.json"] and (out / "checks.json").read_text() == "old"
@@ -213,12 +213,12 @@ def test_failed_soft_mode_leaves_the_old_directory_untouched(capsys, tmp_path, m
 
 
 def test_failed_soft_mode_into_a_new_directory_leaves_nothing(capsys, tmp_path, monkeypatch):
-    import origami_sym.surface.presets as output
+    import origami_sym.surface.files as files
 
     def broken(mode, path):
         raise OSError(28, "No space left on device", str(path))
 
-    monkeypatch.setattr(output, "write_npz", broken)
+    monkeypatch.setattr(files, "write_npz", broken)
     code, _, _ = run(capsys, "soft-mode", "eggbox()", "--out", str(tmp_path / "new"), "--n", "9", "9")
     assert code == common.EXIT_IO and list(tmp_path.iterdir()) == []
 

@@ -99,6 +99,43 @@ def test_kernel_gradient_and_hessian_match_finite_differences(kernel, miura_modu
         np.testing.assert_allclose((gp - gm) / (2 * h), H[:, a], rtol=1e-5, atol=1e-5 * (1 + np.abs(H).max()))
 
 
+@pytest.mark.parametrize("reg", ["plate", "simple"])
+def test_chain_rule_derivation_equals_the_direct_derivation_at_40_digits(reg):
+    """weak_form.derive (intermediates N, r, II, C with a chain-rule table) against plain sp.diff of
+    weak_form.density (coefficient functions of phi, n = N/|N| expanded), sampled at a random
+    rational jet at 40 digits: the energy, every gradient entry and a spread of Hessian entries."""
+    import random
+
+    import sympy as sp
+
+    from origami_sym.plate import weak_form as wf
+
+    J, funcs, lattice, weights, parts = wf.density(reg)
+    W = sum(parts)
+    Jf, Csym, lattice_f, weights_f, definitions, exprs = wf.derive(reg)
+    rnd = random.Random(7)
+    point = {s: sp.Rational(rnd.randint(-40, 40), 37) for s in J}
+    for s, one in zip(J[:6], [1, 0, 0, 1, 0, 0]):
+        point[s] += one
+    point.update({s: sp.Rational(rnd.randint(1, 60), 29) for s in [*lattice, *weights]})
+    coeff = {key: sp.Rational(rnd.randint(-50, 50), 31) for key in Csym}
+    hess_keys = [(i, j) for i in range(wf.N_JET) for j in range(i, wf.N_JET)]
+    picked = [(0, 0), (0, 7), (3, 15), (7, 16), (15, 15), (15, 17), (10, 13), (16, 17), (5, 5)]
+    direct = [W] + [sp.diff(W, x) for x in J] + [sp.diff(W, J[i], J[j]) for i, j in picked]
+    direct, C_direct = wf._replace_functions(direct, J, funcs)
+    fast = [sum(exprs[:3])] + exprs[3:3 + wf.N_JET] + [exprs[3 + wf.N_JET + hess_keys.index(k)] for k in picked]
+    sub_direct = dict(point)
+    sub_direct.update({C_direct[key]: v for key, v in coeff.items()})
+    by_name = {str(s): v for s, v in point.items()}
+    sub_fast = {s: by_name[str(s)] for s in [*Jf, *lattice_f, *weights_f]}
+    sub_fast.update({Csym[key]: v for key, v in coeff.items()})
+    for sym, definition in definitions:
+        sub_fast[sym] = definition.xreplace(sub_fast)
+    for a, b in zip(direct, fast, strict=True):
+        va, vb = sp.N(a.xreplace(sub_direct), 40), sp.N(b.xreplace(sub_fast), 40)
+        assert abs(va - vb) <= sp.Float("1e-30", 40) * (1 + abs(va)), (a, va, vb)
+
+
 def test_kernel_is_up_to_date():
     """generated/plate_weak_form.py records the input hash of the derivation it came from."""
     from origami_sym.codegen.loader import repo_generated_dir

@@ -1,6 +1,7 @@
 """``generated/plate_weak_form.py`` as a generated file of ``origami-sym generate [--check]``.
 
-Regenerating derives the density and its derivatives with SymPy (about 40 s of CPU), so
+Regenerating derives the density and its derivatives with SymPy (about 4 s of CPU: the chain rule
+over intermediates, :func:`origami_sym.plate.weak_form.derive`), so
 :func:`up_to_date` first offers the cheap test of the recorded input hash
 (:func:`origami_sym.plate.weak_form.input_hash`: kernel version, SymPy version, the derivation's
 source); ``generate --check`` then regenerates and compares the text byte for byte.

@@ -34,7 +34,7 @@ import hashlib
 
 import sympy as sp
 
-KERNEL_VERSION = "1.0"
+KERNEL_VERSION = "1.1"
 FILENAME = "plate_weak_form.py"
 N_JET = 18
 # coefficient functions of phi, in the kernel's input order
@@ -100,15 +100,92 @@ def _replace_functions(exprs, J, f):
     return out, Csym
 
 
+def _intermediate_density(regularization):
+    """The density of :func:`density` over a chain of intermediate symbols, with their partials.
+
+    Differentiating :func:`density` directly makes SymPy expand n = N/|N| into every entry of the
+    Hessian (about 40 s of CPU for both regularizations). Here the density is written in
+    intermediates - N = F e1 x F e2, r = |N|^-1, II_ab = r N.H_ab and the coefficient values
+    C_k_0 - each with its partial derivatives in its direct arguments (dr/dN = -r^3 N keeps r a
+    symbol; d C_k_o / d phi = C_k_(o+1) is the chain rule through theta(phi)), and
+    :func:`_total_derivative` applies the chain rule over that table.
+    """
+    J = sp.symbols(JET_NAMES, real=True)
+    phi, p1, p2 = J[15], J[16], J[17]
+    Csym = {(k, o): sp.Symbol(f"C_{k}_{o}", real=True) for k in range(len(COEFFICIENTS)) for o in range(3)}
+    c = {name: Csym[(k, 0)] for k, name in enumerate(COEFFICIENTS)}
+    lattice = sp.symbols("u0_1 u0_2 v0_1 v0_2", real=True)
+    a1, a2, b1, b2 = lattice
+    wm, wc, eta = sp.symbols("w_metric w_coupling eta", positive=True)
+    F = sp.Matrix(3, 2, J[:6])
+    H = [sp.Matrix([[J[6 + 3 * i], J[7 + 3 * i]], [J[7 + 3 * i], J[8 + 3 * i]]]) for i in range(3)]
+    N_expr = F[:, 0].cross(F[:, 1])
+    N = sp.symbols("N_0 N_1 N_2", real=True)
+    r = sp.Symbol("r_N", positive=True)
+    II_names = {(0, 0): "II_11", (0, 1): "II_12", (1, 1): "II_22"}
+    II_sym = {ab: sp.Symbol(name, real=True) for ab, name in II_names.items()}
+    II = sp.Matrix(2, 2, lambda a, b: II_sym[(min(a, b), max(a, b))])
+    # partials of each intermediate in its direct arguments, and its defining expression
+    partials, definitions = {}, []
+    for m in range(3):
+        partials[N[m]] = {x: sp.diff(N_expr[m], x) for x in J[:6] if sp.diff(N_expr[m], x) != 0}
+        definitions.append((N[m], N_expr[m]))
+    partials[r] = {N[m]: -r ** 3 * N[m] for m in range(3)}
+    definitions.append((r, 1 / sp.sqrt(sum(x ** 2 for x in N))))
+    for (a, b), s in II_sym.items():
+        NH = sum(N[i] * H[i][a, b] for i in range(3))
+        partials[s] = {r: NH, **{N[i]: r * H[i][a, b] for i in range(3)},
+                       **{H[i][a, b]: r * N[i] for i in range(3)}}
+        definitions.append((s, r * NH))
+    for (k, o), s in Csym.items():
+        if o < 2:
+            partials[s] = {phi: Csym[(k, o + 1)]}
+    grad_theta = [c["dtheta_dphi"] * p1, c["dtheta_dphi"] * p2]
+    if regularization == "plate":
+        z = [II[0, 0], II[0, 1], II[1, 0], II[1, 1], *grad_theta]
+        W_plate = sum(z[i] * c[f"KK{min(i, j)}{max(i, j)}"] * z[j] for i in range(6) for j in range(6))
+    else:
+        W_plate = eta * (sum(H[i][a, b] ** 2 for i in range(3) for a in range(2) for b in range(2))
+                         + grad_theta[0] ** 2 + grad_theta[1] ** 2)
+    G = sp.Matrix([[c["G11"], c["G12"]], [c["G12"], c["G22"]]])
+    E = F.T * F - G
+    W_metric = wm * sum(E[a, b] ** 2 for a in range(2) for b in range(2))
+    u0, v0 = sp.Matrix([a1, a2]), sp.Matrix([b1, b2])
+    coupling = c["c_v"] * (u0.T * II * u0)[0] + c["c_u"] * (v0.T * II * v0)[0]
+    W_coupling = wc * coupling ** 2
+    return J, Csym, lattice, (wm, wc, eta), [W_plate, W_metric, W_coupling], partials, definitions
+
+
+def _total_derivative(expr, x, partials, memo):
+    """d expr / d x with every intermediate symbol of ``partials`` differentiated by the chain rule."""
+    def total(s):
+        if s == x:
+            return sp.Integer(1)
+        if s not in partials:
+            return sp.Integer(0)
+        if (s, x) not in memo:
+            memo[(s, x)] = sp.Add(*[d * total(arg) for arg, d in partials[s].items()])
+        return memo[(s, x)]
+
+    terms = []
+    for s in sorted(expr.free_symbols, key=sp.default_sort_key):
+        ds = total(s)
+        if ds != 0:
+            terms.append(sp.diff(expr, s) * ds)
+    return sp.Add(*terms)
+
+
 def derive(regularization="plate"):
     """The flat list of output expressions [W_plate, W_metric, W_coupling, grad (18), Hessian upper
-    triangle (171, row-major)] in the symbols of the kernel inputs."""
-    J, f, lattice, weights, parts = density(regularization)
+    triangle (171, row-major)] in the symbols of the kernel inputs and of the intermediates, whose
+    definitions (in evaluation order) come with them: (J, Csym, lattice, weights, definitions, exprs).
+    ``tests/test_plate.py`` checks these against the direct derivation from :func:`density`."""
+    J, Csym, lattice, weights, parts, partials, definitions = _intermediate_density(regularization)
+    memo = {}
     W = sum(parts)
-    grad = [sp.diff(W, x) for x in J]
-    hess = [sp.diff(grad[i], J[j]) for i in range(N_JET) for j in range(i, N_JET)]
-    exprs, Csym = _replace_functions(parts + grad + hess, J, f)
-    return J, Csym, lattice, weights, exprs
+    grad = [_total_derivative(W, x, partials, memo) for x in J]
+    hess = [_total_derivative(grad[i], J[j], partials, memo) for i in range(N_JET) for j in range(i, N_JET)]
+    return J, Csym, lattice, weights, definitions, parts + grad + hess
 
 
 def _source(regularizations=REGULARIZATIONS):
@@ -116,13 +193,14 @@ def _source(regularizations=REGULARIZATIONS):
 
     body = []
     for reg in regularizations:
-        J, Csym, lattice, (wm, wc, eta), exprs = derive(reg)
+        J, Csym, lattice, (wm, wc, eta), definitions, exprs = derive(reg)
         reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), optimizations=None, order="canonical")
         lines = [f"def _kernel_{reg}(J, C, lattice, w_metric, w_coupling, eta):",
                  f'    """Outputs of the {reg!r} density: see the module docstring."""']
         lines += [f"    {s} = J[{k}]" for k, s in enumerate(JET_NAMES)]
         lines += [f"    {Csym[(k, o)]} = C[{k}, {o}]" for k in range(len(COEFFICIENTS)) for o in range(3)]
         lines += [f"    {s} = lattice[{k}]" for k, s in enumerate(lattice)]
+        lines += [f"    {sym} = {pycode(e, fully_qualified_modules=True).replace('math.', '_np.')}" for sym, e in definitions]
         for sym, e in reps:
             lines.append(f"    {sym} = {pycode(e, fully_qualified_modules=True).replace('math.', '_np.')}")
         outs = [pycode(e, fully_qualified_modules=True).replace("math.", "_np.") for e in reduced]

@@ -143,9 +143,18 @@ def _plot_shape(out, result, r):
     plt.close(fig)
 
 
-def write_outputs(out, result, model_info):
-    from origami_sym.equilibrium.run import export_fold
+def export_fold(path, pattern, y, clamped, model_info, title):
+    """FOLD 1.2 file of vertices y (origami_sym.barhinge.fold: the (i, j) labels of Fig:oridom and
+    the clamped set per vertex), with the relaxation's model and fold convention as
+    ``file_origamisym:model``; written atomically."""
+    from origami_sym.barhinge.fold import fold_document
 
+    doc = fold_document(pattern, y, title=title, clamped=np.asarray(clamped, dtype=bool))
+    doc["file_origamisym:model"] = model_info
+    atomic_write_text(pathlib.Path(path), json.dumps(doc))
+
+
+def write_outputs(out, result, model_info):
     out = pathlib.Path(out)
     for r in result["levels"]:
         a = r.get("arrays")
@@ -163,4 +172,4 @@ def write_outputs(out, result, model_info):
         _plot_recovery(out, result)
 
 
-__all__ = ["markdown_table", "write_outputs"]
+__all__ = ["export_fold", "markdown_table", "write_outputs"]

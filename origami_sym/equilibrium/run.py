@@ -11,7 +11,6 @@ E_initial {str, bend, fold, total}, E_final {...}, iterations, grad_norm, conver
 
 from __future__ import annotations
 
-import json
 import os
 import pathlib
 
@@ -75,18 +74,6 @@ def _prepare_out(out):
         raise SceneError(f"--out {out} exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
     return out
-
-
-def export_fold(path, pattern, y, clamped, model_info, title):
-    """FOLD 1.2 file of vertices y (origami_sym.barhinge.fold: the (i, j) labels of Fig:oridom and
-    the clamped set per vertex), with the relaxation's model and fold convention as
-    ``file_origamisym:model``; written atomically."""
-    from origami_sym.barhinge.fold import fold_document
-    from origami_sym.outputs import atomic_write_text
-
-    doc = fold_document(pattern, y, title=title, clamped=np.asarray(clamped, dtype=bool))
-    doc["file_origamisym:model"] = model_info
-    atomic_write_text(pathlib.Path(path), json.dumps(doc))
 
 
 def _scene_pattern(design, ell, cells):
@@ -204,4 +191,4 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     return result
 
 
-__all__ = ["MODES", "SCENES", "export_fold", "load_fold", "run_relax"]
+__all__ = ["MODES", "SCENES", "load_fold", "run_relax"]

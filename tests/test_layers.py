@@ -96,7 +96,15 @@ def test_no_module_imports_the_cli_from_below():
 
 
 def test_no_import_cycles_between_modules():
-    graph = {m: {t for t in ts if t in _graph_keys()} for m, ts in _graph().items()}
+    # A package's __init__ re-exporting its own modules, and a module importing its own package
+    # (which runs that __init__), are not cycles of logic: drop those edges, keep every other one, so
+    # two sibling modules importing each other are found even inside a re-exporting package.
+    keys = _graph_keys()
+
+    def own(a, b):
+        return a.startswith(b + ".") or b.startswith(a + ".")
+
+    graph = {m: {t for t in ts if t in keys and not own(m, t)} for m, ts in _graph().items()}
     index, low, stack, on, cycles = {}, {}, [], set(), []
 
     def visit(v):  # Tarjan's strongly connected components
@@ -123,8 +131,6 @@ def test_no_import_cycles_between_modules():
     for v in sorted(graph):
         if v not in index:
             visit(v)
-    # a package's __init__ re-exporting its own modules is not a cycle of logic
-    cycles = [c for c in cycles if not all(m == c[0] or m.startswith(c[0] + ".") for m in c)]
     assert not cycles, f"import cycles: {cycles}"
 
 

@@ -7,6 +7,7 @@ import copy
 import json
 
 import numpy as np
+import orjson
 import pytest
 
 from origami_sym.barhinge.energy import BarHingeModel, bending_angles
@@ -20,7 +21,6 @@ from origami_sym.barhinge.fold import (
     write_fold,
     write_fold_frames,
 )
-from origami_sym.barhinge.fold_export import SEP
 from origami_sym.barhinge.fold_grid import edge_angles, grid_topology
 from origami_sym.barhinge.pattern import Pattern, mechanism_deformation, pattern_for
 from origami_sym.errors import FoldError
@@ -208,7 +208,7 @@ def test_streamed_file_is_the_document_byte_for_byte_and_deterministic(tmp_path,
     b = write_fold(tmp_path / "b.fold", pattern, states["bent"], clamped=clamped).read_bytes()
     assert a == b
     doc = fold_document(pattern, states["bent"], clamped=clamped)
-    assert a.decode() == json.dumps(doc, separators=SEP)
+    assert a == orjson.dumps(doc)
     assert json.loads(a) == doc
     assert doc["vertices_origamisym:clamped"][: pattern.shape[1]] == [1] + [0] * (pattern.shape[1] - 1)
     i, j = pattern.indices()

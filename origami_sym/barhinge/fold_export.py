@@ -17,29 +17,31 @@ Spec choices (docs/fold.md):
   enough to rebuild the reference pattern exactly) and ``file_origamisym:model`` (exponents
   and Hessians of a quadratic bar-and-hinge model, optional).
 
-Files are written by streaming the arrays in chunks into a temporary file in the target
-directory that replaces the target only when complete (os.replace), with compact separators;
-:func:`fold_document` builds the same content as a dict (``json.dumps(doc, separators=SEP)``
-is byte for byte the file).
+Text: orjson (compiled; doubles in their shortest round-trip form, so a file reads back to
+the same bits) formats the arrays in chunks that stream into a temporary file in the target
+directory, which replaces the target only when complete (os.replace). orjson writes NaN and
+infinity as ``null``, so every number of the document is checked finite before the first byte
+is written. :func:`fold_document` builds the same content as a dict (``orjson.dumps(doc)`` is
+byte for byte the file).
 """
 
 from __future__ import annotations
 
-import json
+import math
 import os
 import pathlib
 import sys
 import tempfile
 
 import numpy as np
+import orjson
 
 from origami_sym.barhinge.fold_grid import BOUNDARY, CREASE, DIAGONAL, edge_angles, grid_topology
 from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import FoldError
 from origami_sym.version import __version__
 
-SEP = (",", ":")
-CHUNK = 1 << 15  # array rows per json.dumps call when streaming
+CHUNK = 1 << 15  # array rows per orjson.dumps call when streaming (bounds the text held in memory)
 #: Origami Simulator stores vertex indices in 16-bit index arrays
 ORIGAMI_SIMULATOR_VERTEX_LIMIT = 65536
 ATTRIBUTES = ["manifold", "orientable", "noCuts", "noJoins"]
@@ -70,9 +72,18 @@ def _labels(pattern):
     return np.stack([i, j], axis=-1).reshape(-1, 2)
 
 
+def _angles(topology, y, what):
+    with np.errstate(all="ignore"):  # refused below, in one line
+        angles = edge_angles(topology, y)
+    if not np.all(np.isfinite(angles)):
+        raise FoldError(f"{what}: the fold angles are not finite (an edge of zero length, or coordinates so large "
+                        "or small that the face normals overflow or underflow)")
+    return angles
+
+
 def folded_frame(topology, y, title):
     """Frame properties of a 3D state ``y`` (n1, n2, 3) (arrays stay NumPy)."""
-    angles = edge_angles(topology, y)
+    angles = _angles(topology, y, title)
     fold = np.where(topology.kinds == CREASE, angles, 0.0)
     bend = np.where(topology.kinds == DIAGONAL, angles, 0.0)
     return {"frame_title": title, "frame_classes": ["foldedForm"], "frame_attributes": ["3D"] + ATTRIBUTES,
@@ -89,6 +100,8 @@ def flat_crease_vectors(t_r):
     panel's side lengths and angle (each panel is rigid), turned so that u0^flat = t1 - t3 lies
     along +e1."""
     t = np.asarray(t_r, dtype=float)
+    if not np.all(np.isfinite(t)):
+        raise FoldError("the crease vectors t_r of the pattern are not finite")
     nxt = np.roll(t, -1, axis=0)
     sector = np.arctan2(np.linalg.norm(np.cross(t, nxt), axis=1), np.einsum("ij,ij->i", t, nxt))
     if abs(sector.sum() - 2 * np.pi) > DEVELOPABLE_TOLERANCE:
@@ -107,7 +120,7 @@ def crease_pattern_frame(pattern, topology, title):
     if flat is None:
         return None
     sheet = Pattern(pattern.ell, pattern.M, pattern.N, flat).reference()
-    target = np.where(topology.kinds == CREASE, edge_angles(topology, pattern.reference()), 0.0)
+    target = np.where(topology.kinds == CREASE, _angles(topology, pattern.reference(), title), 0.0)
     return {"frame_title": title, "frame_classes": ["creasePattern"], "frame_attributes": ["2D"] + ATTRIBUTES,
             "vertices_coords": sheet[..., :2].reshape(-1, 2),
             "edges_assignment": _assignments(topology.kinds, target), "edges_foldAngle": target}
@@ -200,38 +213,49 @@ def fold_frames_document(pattern, states, title="origami-sym pattern", crease_pa
 
 
 def _array_text(block):
-    """JSON text of the rows of a 1D/2D int, float or str array, without the outer brackets.
-    printf-style templates format ints ~4x faster than json.dumps of nested lists; floats use
-    %r, i.e. repr, the shortest string that reads back to the same double (as json does)."""
+    """JSON text (bytes) of the rows of a 1D/2D int, float or str array, without the outer
+    brackets. Numbers go through orjson's NumPy path (no Python objects per number); the
+    one-letter assignments through a list."""
     if block.dtype.kind in "US":
-        return json.dumps(block.tolist(), separators=SEP)[1:-1]
-    if block.dtype.kind == "f" and not np.all(np.isfinite(block)):
-        raise FoldError("FOLD arrays must hold finite numbers (JSON has no NaN or Infinity)")
-    item = "%d" if block.dtype.kind in "biu" else "%r"
-    row = item if block.ndim == 1 else "[" + ",".join([item] * block.shape[1]) + "]"
-    return ",".join([row] * len(block)) % tuple(block.ravel().tolist())
+        return orjson.dumps(block.tolist())[1:-1]
+    return orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
 
 
 def _stream(fh, value):
     if isinstance(value, np.ndarray):
-        fh.write("[")
+        fh.write(b"[")
         for k in range(0, len(value), CHUNK):
-            fh.write(("," if k else "") + _array_text(value[k:k + CHUNK]))
-        fh.write("]")
+            fh.write((b"," if k else b"") + _array_text(value[k:k + CHUNK]))
+        fh.write(b"]")
     elif isinstance(value, dict):
-        fh.write("{")
+        fh.write(b"{")
         for n, (key, item) in enumerate(value.items()):
-            fh.write(("," if n else "") + json.dumps(key) + ":")
+            fh.write((b"," if n else b"") + orjson.dumps(key) + b":")
             _stream(fh, item)
-        fh.write("}")
+        fh.write(b"}")
     elif isinstance(value, list) and value and isinstance(value[0], dict):
-        fh.write("[")
+        fh.write(b"[")
         for n, item in enumerate(value):
-            fh.write("," if n else "")
+            fh.write(b"," if n else b"")
             _stream(fh, item)
-        fh.write("]")
+        fh.write(b"]")
     else:
-        fh.write(json.dumps(value, separators=SEP, allow_nan=False))
+        fh.write(orjson.dumps(value))
+
+
+def _check_finite(value, where=""):
+    """Refuse NaN and infinity anywhere in the document, naming the property: JSON has neither,
+    and orjson would write them as null."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _check_finite(item, f"{where}.{key}" if where else key)
+    elif isinstance(value, list | tuple):
+        for item in value:
+            _check_finite(item, where)
+    elif isinstance(value, np.ndarray) and value.dtype.kind == "f" and not np.all(np.isfinite(value)) \
+            or isinstance(value, float) and not math.isfinite(value):
+        raise FoldError(f"FOLD property {where} holds a non-finite number (NaN or infinity; JSON has neither); "
+                        "nothing was written")
 
 
 def _check_target(path):
@@ -251,9 +275,10 @@ def _umask():
 
 def _write(path, doc, warn):
     path = _check_target(path)
+    _check_finite(doc)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w") as fh:
+        with os.fdopen(fd, "wb") as fh:
             _stream(fh, doc)
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; give the file the usual permissions
         os.replace(tmp, path)

@@ -18,9 +18,12 @@ masked out, built in one pass.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
+
+from origami_sym.algebra.vec3 import cross, dot
 
 BOUNDARY, DIAGONAL, CREASE = 0, 1, 2  # edge kinds: "B", the panel diagonals "F", panel edges "M"/"V"
 
@@ -34,8 +37,10 @@ class GridTopology:
     mask: np.ndarray  # (n1, n2, 3) bool: which slots of the slot table are edges
 
 
+@functools.lru_cache(maxsize=1)
 def grid_topology(shape):
-    """Faces, edges and edge kinds of the triangulated (n1, n2) vertex grid."""
+    """Faces, edges and edge kinds of the triangulated (n1, n2) vertex grid. The last one is kept
+    (read-only): the files of one recovery level share it."""
     n1, n2 = shape
     idx = np.arange(n1 * n2).reshape(n1, n2)
     a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()  # (r, c), (r+1, c)
@@ -49,30 +54,40 @@ def grid_topology(shape):
     kinds[..., 0] = np.where((r == 0) | (r == n1 - 1), BOUNDARY, CREASE)  # (r, c)-(r, c+1)
     kinds[..., 1] = DIAGONAL
     kinds[..., 2] = np.where((col == 0) | (col == n2 - 1), BOUNDARY, CREASE)  # (r, c)-(r+1, c)
-    return GridTopology((n1, n2), faces, edges, kinds[mask], mask)
+    topology = GridTopology((n1, n2), faces, edges, kinds[mask], mask)
+    for array in (faces, edges, topology.kinds, mask):
+        array.setflags(write=False)
+    return topology
 
 
 def _signed_angle(d, n, m):
     """FOLD fold angle (radians) from face normal n to m about the edge direction d, where d runs
     counterclockwise along the face of n: -atan2(d.(n x m) / |d|, n.m). Positive = valley (the
-    faces turn towards their normals). n, m need not be unit (atan2 is scale invariant)."""
-    sine = np.einsum("...k,...k->...", d, np.cross(n, m)) / np.linalg.norm(d, axis=-1)
-    return -np.arctan2(sine, np.einsum("...k,...k->...", n, m))
+    faces turn towards their normals). n, m need not be unit (atan2 is scale invariant). Vectors
+    have their components on the first axis (vec3's layout: each component one contiguous array)."""
+    sine = dot(d, cross(n, m)) / np.sqrt(dot(d, d))
+    return -np.arctan2(sine, dot(n, m))
+
+
+def _part(v, index):
+    return [c[index] for c in v]
 
 
 def edge_angles(topology, y):
     """Signed dihedral angle (degrees, FOLD sign convention) of every edge of the grid for vertex
     positions ``y`` (n1, n2, 3); 0 on boundary edges. Diagonals carry the panel bending."""
-    y = np.asarray(y, dtype=float)
-    x00, x10, x01, x11 = y[:-1, :-1], y[1:, :-1], y[:-1, 1:], y[1:, 1:]
-    n_tri1 = np.cross(x10 - x00, x01 - x00)
-    n_tri2 = np.cross(x11 - x10, x01 - x10)
+    Y = np.ascontiguousarray(np.moveaxis(np.asarray(y, dtype=float), -1, 0))  # (3, n1, n2): ~2x faster than (..., 3)
+    x00, x10, x01, x11 = Y[:, :-1, :-1], Y[:, 1:, :-1], Y[:, :-1, 1:], Y[:, 1:, 1:]
+    n_tri1 = cross(x10 - x00, x01 - x00)
+    n_tri2 = cross(x11 - x10, x01 - x10)
     n1, n2 = topology.shape
     slots = np.zeros((n1, n2, 3))
     # (r, c)-(r, c+1), interior rows: tri1 of panel (r, c) runs (r, c+1) -> (r, c), tri2 of (r-1, c) beside it
-    slots[1:-1, :-1, 0] = _signed_angle(y[1:-1, :-1] - y[1:-1, 1:], n_tri1[1:], n_tri2[:-1])
+    slots[1:-1, :-1, 0] = _signed_angle(Y[:, 1:-1, :-1] - Y[:, 1:-1, 1:], _part(n_tri1, np.s_[1:]),
+                                        _part(n_tri2, np.s_[:-1]))
     # diagonal (r, c+1)-(r+1, c) (slot of its smaller index (r, c+1)): tri1 runs (r+1, c) -> (r, c+1)
     slots[:-1, 1:, 1] = _signed_angle(x01 - x10, n_tri1, n_tri2)
     # (r, c)-(r+1, c), interior columns: tri1 of (r, c) runs (r, c) -> (r+1, c), tri2 of (r, c-1) below it
-    slots[:-1, 1:-1, 2] = _signed_angle(y[1:, 1:-1] - y[:-1, 1:-1], n_tri1[:, 1:], n_tri2[:, :-1])
+    slots[:-1, 1:-1, 2] = _signed_angle(Y[:, 1:, 1:-1] - Y[:, :-1, 1:-1], _part(n_tri1, np.s_[:, 1:]),
+                                        _part(n_tri2, np.s_[:, :-1]))
     return np.degrees(slots[topology.mask])

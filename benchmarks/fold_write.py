@@ -1,22 +1,31 @@
-"""FOLD writing speed: the vectorized, streamed writer against the per-edge Python writer it
-replaced, and against the cost of building the state it writes and of formatting its numbers.
+"""FOLD writing speed against the cost of building what is written, old writer against new.
 
-For the Miura (paper parameters) with n x n cells, n = --sizes (vertices (2n + 1)^2), a rigid
-mechanism state y is built (``mechanism_deformation``: "build") and written by
-``write_fold`` (to a temporary directory: "write", split into "document" - topology, angles,
-assignments - and "text" - JSON formatting and the file write). ``floor`` is the time to turn
-the same numbers into text with CPython's repr / %d (the shortest round-trip form FOLD's JSON
-needs): 3 doubles per vertex, 2 per edge (foldAngle, bendAngle), 2 ints per edge, 3 per face,
-2 per vertex label. The old writer (origami-sym 813cce1, ``json.dump`` of a dict built with a
-Python loop over the faces' edges; copied below as the baseline) runs on the sizes up to
---old-max, in the same process, and the ratio old / new is reported.
+For each design (default: the Eggbox of the README's study, and the Miura, which also gets its
+flat crease pattern) and level k (l = 2^-k, the study's domain and bend mode), in one process:
 
-    python3 benchmarks/fold_write.py [--sizes 16 32 64 128 256] [--old-max 32] [--json out.json]
+* "recovery": ``recover(mode, 2^-k, keep=True)``, the construction of Sec. 4.2 with its energies
+  and error measures - what ``recovery --fold-dir`` writes the files of;
+* "rigid": ``mechanism_deformation`` of the same pattern (one rigid mechanism state, theta = 0.3):
+  the cheapest way to build that many vertices;
+* "file": ``write_fold`` of the deformed state (one file, one state);
+* "level set": the files ``recovery --fold-dir`` writes for the level (``recovery.study._write_fold``:
+  reference, deformed, both as frames and, for developable designs, the crease pattern);
+* new writer (this tree: orjson text) and old writer (commit 189e9e6: CPython %r / %d text, the
+  edge angles with components last, no topology cache), the old one swapped into
+  ``fold_export`` for the measurement; the old and new files are checked to hold the same values
+  (coordinates and indices exactly, angles to 1e-12 degrees: the two angle codes round differently).
+
+Best of --repeat runs (the old writer: 1 run); the mode's one-time setup (base line, auxiliary
+ODE) is done before the first level, as in benchmarks/RECOVERY.md. Load average (1 min) before
+and after each row.
+
+    python3 benchmarks/fold_write.py [--levels 3 4 5 6 7] [--old-max 6] [--json out.json]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import pathlib
@@ -26,65 +35,94 @@ import tempfile
 import time
 
 import numpy as np
+import orjson
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from origami_sym.barhinge import fold_export  # noqa: E402
+from origami_sym import api  # noqa: E402
+from origami_sym.barhinge import fold_export, fold_grid  # noqa: E402
 from origami_sym.barhinge.fold import write_fold  # noqa: E402
-from origami_sym.barhinge.pattern import mechanism_deformation, pattern_for  # noqa: E402
-from origami_sym.designs import miura  # noqa: E402
+from origami_sym.barhinge.pattern import mechanism_deformation  # noqa: E402
+from origami_sym.errors import FoldError  # noqa: E402
 from origami_sym.kinematics.numeric import NumericMechanism  # noqa: E402
+from origami_sym.recovery.sequence import recover  # noqa: E402
+from origami_sym.recovery.study import _write_fold  # noqa: E402
 
 
-# ---- the baseline: the writer of origami-sym 813cce1 (per-edge Python loops) ----
-def _old_faces(shape):
-    n1, n2 = shape
-    idx = np.arange(n1 * n2).reshape(n1, n2)
-    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
-    c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-    return np.concatenate([np.stack([a, b, d], axis=1), np.stack([b, c, d], axis=1)])
+# ---- the baseline: the writer of origami-sym 189e9e6 (text by CPython's %r / %d) ----
+def _old_signed_angle(d, n, m):
+    sine = np.einsum("...k,...k->...", d, np.cross(n, m)) / np.linalg.norm(d, axis=-1)
+    return -np.arctan2(sine, np.einsum("...k,...k->...", n, m))
 
 
-def _old_edges(faces):
-    table = {}
-    for f, tri in enumerate(faces.tolist()):
-        for k in range(3):
-            a, b = tri[k], tri[(k + 1) % 3]
-            table.setdefault((min(a, b), max(a, b)), []).append((f, a, b))
-    keys = sorted(table)
-    return keys, [table[k] for k in keys]
+def old_edge_angles(topology, y):
+    y = np.asarray(y, dtype=float)
+    x00, x10, x01, x11 = y[:-1, :-1], y[1:, :-1], y[:-1, 1:], y[1:, 1:]
+    n_tri1 = np.cross(x10 - x00, x01 - x00)
+    n_tri2 = np.cross(x11 - x10, x01 - x10)
+    n1, n2 = topology.shape
+    slots = np.zeros((n1, n2, 3))
+    slots[1:-1, :-1, 0] = _old_signed_angle(y[1:-1, :-1] - y[1:-1, 1:], n_tri1[1:], n_tri2[:-1])
+    slots[:-1, 1:, 1] = _old_signed_angle(x01 - x10, n_tri1, n_tri2)
+    slots[:-1, 1:-1, 2] = _old_signed_angle(y[1:, 1:-1] - y[:-1, 1:-1], n_tri1[:, 1:], n_tri2[:, :-1])
+    return np.degrees(slots[topology.mask])
 
 
-def _old_angles(coords, faces, keys, sides):
-    normals = np.cross(coords[faces[:, 1]] - coords[faces[:, 0]], coords[faces[:, 2]] - coords[faces[:, 0]])
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    angles = np.zeros(len(keys))
-    for e, side in enumerate(sides):
-        if len(side) != 2:
-            continue
-        (f1, a, b), (f2, _, _) = side
-        d = coords[b] - coords[a]
-        d /= np.linalg.norm(d)
-        n1, n2 = normals[f1], normals[f2]
-        angles[e] = -np.degrees(np.arctan2(np.dot(d, np.cross(n1, n2)), np.dot(n1, n2)))
-    return angles
+def _old_array_text(block):
+    if block.dtype.kind in "US":
+        return json.dumps(block.tolist(), separators=(",", ":"))[1:-1]
+    if block.dtype.kind == "f" and not np.all(np.isfinite(block)):
+        raise FoldError("FOLD arrays must hold finite numbers (JSON has no NaN or Infinity)")
+    item = "%d" if block.dtype.kind in "biu" else "%r"
+    row = item if block.ndim == 1 else "[" + ",".join([item] * block.shape[1]) + "]"
+    return ",".join([row] * len(block)) % tuple(block.ravel().tolist())
 
 
-def old_write_fold(path, pattern, y):
-    coords = np.asarray(y, dtype=float).reshape(-1, 3)
-    faces = _old_faces(pattern.shape)
-    keys, sides = _old_edges(faces)
-    angles = _old_angles(coords, faces, keys, sides)
-    diagonal = {(min(t[1], t[2]), max(t[1], t[2])) for t in faces[: len(faces) // 2].tolist()}
-    assignment = ["B" if len(s) == 1 else "F" if k in diagonal else "V" if a > 0 else "M" if a < 0 else "F"
-                  for k, s, a in zip(keys, sides, angles)]
-    doc = {"file_spec": 1.2, "file_creator": "origami-sym", "file_title": "t", "frame_classes": ["foldedForm"],
-           "frame_attributes": ["3D"], "vertices_coords": coords.tolist(), "faces_vertices": faces.tolist(),
-           "edges_vertices": [list(k) for k in keys], "edges_assignment": assignment,
-           "edges_foldAngle": [float(a) if s != "B" else 0.0 for a, s in zip(angles, assignment)]}
-    with open(path, "w") as fh:
-        json.dump(doc, fh)
+def _old_stream(fh, value):
+    if isinstance(value, np.ndarray):
+        fh.write("[")
+        for k in range(0, len(value), fold_export.CHUNK):
+            fh.write(("," if k else "") + _old_array_text(value[k:k + fold_export.CHUNK]))
+        fh.write("]")
+    elif isinstance(value, dict):
+        fh.write("{")
+        for n, (key, item) in enumerate(value.items()):
+            fh.write(("," if n else "") + json.dumps(key) + ":")
+            _old_stream(fh, item)
+        fh.write("}")
+    elif isinstance(value, list) and value and isinstance(value[0], dict):
+        fh.write("[")
+        for n, item in enumerate(value):
+            fh.write("," if n else "")
+            _old_stream(fh, item)
+        fh.write("]")
+    else:
+        fh.write(json.dumps(value, separators=(",", ":"), allow_nan=False))
+
+
+def _old_write(path, doc, warn):
+    path = fold_export._check_target(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            _old_stream(fh, doc)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+@contextlib.contextmanager
+def old_writer():
+    saved = fold_export._write, fold_export.edge_angles, fold_export.grid_topology
+    fold_export._write, fold_export.edge_angles = _old_write, old_edge_angles
+    fold_export.grid_topology = fold_grid.grid_topology.__wrapped__
+    try:
+        yield
+    finally:
+        fold_export._write, fold_export.edge_angles, fold_export.grid_topology = saved
 
 
 # ---- measurement ----
@@ -97,47 +135,72 @@ def _best(fn, repeat):
     return min(times), out
 
 
-def _floor(nv, ne, nf, rng):
-    """Seconds to format this file's numbers alone (repr for doubles, %d for ints)."""
-    doubles = rng.normal(size=3 * nv + 2 * ne).tolist()
-    ints = rng.integers(0, nv, size=2 * ne + 3 * nf + 2 * nv).tolist()
-    t0 = time.perf_counter()
-    ("%r," * len(doubles)) % tuple(doubles)
-    ("%d," * len(ints)) % tuple(ints)
-    return time.perf_counter() - t0
+def _writes(directory, k, arrays, label, repeat):
+    """Seconds for one file (the deformed state) and for the level's set of files."""
+    target = directory / "deformed.fold"
+    one, _ = _best(lambda: write_fold(target, arrays["pattern"], arrays["y"], warn=False), repeat)
+    fold_grid.grid_topology.cache_clear()  # the set pays for its topology once, as in a study
+    files, _ = _best(lambda: _write_fold(directory / "set", k, arrays, label), repeat)
+    size = sum(p.stat().st_size for p in (directory / "set").iterdir())
+    return one, files, size
 
 
-def run(sizes, old_max, repeat):
-    design = miura()
-    state = NumericMechanism(design).state(0.3)
-    rng = np.random.default_rng(0)
+def _agree(a, b):
+    """Same content, except that angles may differ in the last bits (the two edge-angle codes
+    sum in different orders): coordinates and indices must match exactly."""
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_agree(a[k], b[k]) if "Angle" in k or k == "file_frames" else a[k] == b[k]
+                                            for k in a)
+    if isinstance(a, list) and a and isinstance(a[0], dict):
+        return len(a) == len(b) and all(_agree(x, y) for x, y in zip(a, b))
+    return np.allclose(a, b, rtol=0, atol=1e-12)
+
+
+def _same_values(a, b):
+    return _agree(orjson.loads(a.read_bytes()), json.loads(b.read_text()))
+
+
+def run(designs, levels, old_max, repeat):
     rows = []
-    with tempfile.TemporaryDirectory() as tmp:
-        target = pathlib.Path(tmp) / "bench.fold"
-        for n in sizes:
-            pattern = pattern_for(design, 1.0 / n, n, n)
-            build, y = _best(lambda: mechanism_deformation(pattern, state), repeat)
-            write, _ = _best(lambda: write_fold(target, pattern, y, warn=False), repeat)
-            size = target.stat().st_size
-            document, doc = _best(lambda: fold_export._document(pattern, [("t", y)], "t", False, None, None), repeat)
-            nv, ne, nf = len(doc["vertices_coords"]), len(doc["edges_vertices"]), len(doc["faces_vertices"])
-            row = {"cells": f"{n} x {n}", "vertices": nv, "edges": ne, "faces": nf, "bytes": size,
-                   "build_s": build, "write_s": write, "document_s": document, "text_s": write - document,
-                   "floor_s": _floor(nv, ne, nf, rng), "vertices_per_s": nv / write}
-            row["write_over_build"] = write / build
-            row["write_over_floor"] = write / row["floor_s"]
-            if n <= old_max:
-                old, _ = _best(lambda: old_write_fold(target, pattern, y), 1)
-                row["old_write_s"] = old
-                row["old_over_new"] = old / write
+    for name in designs:
+        design = api.design(f"{name}()")
+        mode = api.soft_mode(design, "bend", n=(21, 21))
+        state = NumericMechanism(design).state(0.3)
+        recover(mode, 2.0 ** -min(levels))  # the one-time setup (base line, auxiliary ODE), as in RECOVERY.md
+        for k in levels:
+            load_before = os.getloadavg()[0]
+            recovery, r = _best(lambda: recover(mode, 2.0**-k, keep=True), repeat)
+            arrays = r["arrays"]
+            pattern = arrays["pattern"]
+            rigid, _ = _best(lambda: mechanism_deformation(pattern, state), repeat)
+            row = {"design": name, "level": k, "vertices": r["vertices"], "recovery_s": recovery, "rigid_s": rigid}
+            with tempfile.TemporaryDirectory() as tmp:
+                new_dir, old_dir = pathlib.Path(tmp) / "new", pathlib.Path(tmp) / "old"
+                new_dir.mkdir()
+                old_dir.mkdir()
+                row["file_s"], row["set_s"], row["set_bytes"] = _writes(new_dir, k, arrays, name, repeat)
+                row["set_files"] = len(list((new_dir / "set").iterdir()))
+                if k <= old_max:
+                    with old_writer():
+                        row["old_file_s"], row["old_set_s"], _ = _writes(old_dir, k, arrays, name, 1)
+                    if k == min(levels):
+                        assert all(_same_values(new_dir / "set" / p.name, old_dir / "set" / p.name)
+                                   for p in (new_dir / "set").iterdir()), "old and new files differ in value"
+            row["file_over_recovery"] = row["file_s"] / recovery
+            row["set_over_recovery"] = row["set_s"] / recovery
+            row["file_over_rigid"] = row["file_s"] / rigid
+            if "old_file_s" in row:
+                row["old_over_new_file"] = row["old_file_s"] / row["file_s"]
+                row["old_over_new_set"] = row["old_set_s"] / row["set_s"]
+            row["load_average"] = [load_before, os.getloadavg()[0]]
             rows.append(row)
             print(json.dumps(row), flush=True)
     return rows
 
 
 def machine():
-    info = {"python": platform.python_version(), "numpy": np.__version__, "cpus": os.cpu_count(),
-            "processor": platform.processor() or platform.machine()}
+    info = {"python": platform.python_version(), "numpy": np.__version__, "orjson": orjson.__version__,
+            "cpus": os.cpu_count(), "processor": platform.processor() or platform.machine()}
     try:
         with open("/proc/cpuinfo") as fh:
             info["cpu"] = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
@@ -148,13 +211,13 @@ def machine():
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sizes", type=int, nargs="+", default=[16, 32, 64, 128, 256],
-                        help="cells per side n (vertices (2n + 1)^2); default: %(default)s")
-    parser.add_argument("--old-max", type=int, default=32, help="largest n for the old writer; default: %(default)s")
+    parser.add_argument("--designs", nargs="+", default=["eggbox", "miura"], help="default: %(default)s")
+    parser.add_argument("--levels", type=int, nargs="+", default=[3, 4, 5, 6, 7], help="default: %(default)s")
+    parser.add_argument("--old-max", type=int, default=6, help="largest level for the old writer; default: %(default)s")
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs; default: %(default)s")
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
-    result = {"machine": machine(), "rows": run(args.sizes, args.old_max, args.repeat)}
+    result = {"machine": machine(), "rows": run(args.designs, args.levels, args.old_max, args.repeat)}
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(result, indent=1) + "\n")
 

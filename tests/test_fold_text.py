@@ -8,6 +8,7 @@ import io
 import json
 
 import numpy as np
+import orjson
 import pytest
 
 from origami_sym.barhinge import fold_export
@@ -98,6 +99,19 @@ def test_same_input_gives_byte_identical_files(tmp_path, paper_miura):
     a = write_fold_frames(tmp_path / "a.fold", pattern, states).read_bytes()
     b = write_fold_frames(tmp_path / "b.fold", pattern, [(t, v.copy()) for t, v in states]).read_bytes()
     assert a == b
+
+
+def test_mesh_text_kept_between_files_is_the_right_grid(tmp_path, paper_eggbox):
+    """The faces/edges/labels text is formatted once per grid and reused: files of different
+    grids written in turn each carry their own mesh."""
+    patterns = [pattern_for(paper_eggbox, ell=0.25, M=m, N=n) for m, n in ((2, 3), (3, 2), (2, 3), (4, 4), (2, 3))]
+    for k, pattern in enumerate(patterns):
+        y = pattern.reference()
+        text = write_fold(tmp_path / f"{k}.fold", pattern, y).read_bytes()
+        assert text == orjson.dumps(fold_document(pattern, y))
+        doc = json.loads(text)
+        assert len(doc["vertices_origamisym:ij"]) == len(doc["vertices_coords"]) == y.shape[0] * y.shape[1]
+        assert doc["vertices_origamisym:ij"][-1] == [2 * pattern.M - 1, 2 * pattern.N - 1]
 
 
 def _refused(tmp_path, write, match):

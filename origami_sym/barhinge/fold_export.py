@@ -27,11 +27,14 @@ byte for byte the file).
 
 from __future__ import annotations
 
+import functools
+import io
 import math
 import os
 import pathlib
 import sys
 import tempfile
+from dataclasses import dataclass
 
 import numpy as np
 import orjson
@@ -67,9 +70,29 @@ def _finite_coordinates(y, shape, what):
     return y
 
 
-def _labels(pattern):
-    i, j = pattern.indices()
-    return np.stack([i, j], axis=-1).reshape(-1, 2)
+@dataclass(frozen=True)
+class _Mesh:
+    """A mesh array in a document: ``faces``, ``edges`` or ``labels`` (the (i, j) of each vertex,
+    i, j = r - 1, c - 1) of the (n1, n2) grid. It is the same in every file of a level, so its
+    text is formatted once (:func:`_mesh_text`)."""
+
+    shape: tuple
+    name: str
+
+    def array(self):
+        if self.name == "labels":
+            r, c = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
+            return np.stack([r - 1, c - 1], axis=-1).reshape(-1, 2)
+        return getattr(grid_topology(self.shape), self.name)
+
+
+@functools.lru_cache(maxsize=3)
+def _mesh_text(mesh):
+    """The JSON text of one grid's three mesh arrays, kept for the files that follow (about 100 MB
+    at a million vertices; the next grid replaces it)."""
+    buffer = io.BytesIO()
+    _stream(buffer, mesh.array())
+    return buffer.getvalue()
 
 
 def _angles(topology, y, what):
@@ -159,7 +182,7 @@ def _clamped(pattern, clamped):
     return c.reshape(-1).astype(np.int8)
 
 
-def _assemble(pattern, topology, title, frames, clamped, model):
+def _assemble(pattern, title, frames, clamped, model):
     """Ordered FOLD content: file metadata, key frame ``frames[0]`` with the mesh, and the other
     frames as file_frames inheriting the mesh (and the vertex labels) from frame 0."""
     key, rest = frames[0], frames[1:]
@@ -168,12 +191,12 @@ def _assemble(pattern, topology, title, frames, clamped, model):
         doc["file_classes"] = ["singleModel", "animation"]
     doc.update({k: v for k, v in key.items() if k.startswith("frame_")})
     doc["vertices_coords"] = key["vertices_coords"]
-    doc["vertices_origamisym:ij"] = _labels(pattern)
+    doc["vertices_origamisym:ij"] = _Mesh(pattern.shape, "labels")
     if clamped is not None:
         doc["vertices_origamisym:clamped"] = _clamped(pattern, clamped)
-    doc["edges_vertices"] = topology.edges
+    doc["edges_vertices"] = _Mesh(pattern.shape, "edges")
     doc.update({k: v for k, v in key.items() if k.startswith("edges_")})
-    doc["faces_vertices"] = topology.faces
+    doc["faces_vertices"] = _Mesh(pattern.shape, "faces")
     if rest:
         doc["file_frames"] = [{"frame_parent": 0, "frame_inherit": True, **f} for f in rest]
     return doc
@@ -186,10 +209,12 @@ def _document(pattern, states, title, crease_pattern, clamped, model):
         cp = crease_pattern_frame(pattern, topology, f"{title}: flat crease pattern")
         if cp is not None:
             frames.insert(0, cp)
-    return _assemble(pattern, topology, title, frames, clamped, model)
+    return _assemble(pattern, title, frames, clamped, model)
 
 
 def _plain(value):
+    if isinstance(value, _Mesh):
+        return value.array().tolist()
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, dict):
@@ -222,7 +247,9 @@ def _array_text(block):
 
 
 def _stream(fh, value):
-    if isinstance(value, np.ndarray):
+    if isinstance(value, _Mesh):
+        fh.write(_mesh_text(value))
+    elif isinstance(value, np.ndarray):
         fh.write(b"[")
         for k in range(0, len(value), CHUNK):
             fh.write((b"," if k else b"") + _array_text(value[k:k + CHUNK]))
@@ -311,4 +338,4 @@ def write_crease_pattern(path, pattern, title="origami-sym crease pattern", warn
     cp = crease_pattern_frame(pattern, topology, title)
     if cp is None:
         return None
-    return _write(path, _assemble(pattern, topology, title, [cp], None, None), warn)
+    return _write(path, _assemble(pattern, title, [cp], None, None), warn)

@@ -15,9 +15,10 @@ flat crease pattern) and level k (l = 2^-k, the study's domain and bend mode), i
   ``fold_export`` for the measurement; the old and new files are checked to hold the same values
   (coordinates and indices exactly, angles to 1e-12 degrees: the two angle codes round differently).
 
-Best of --repeat runs (the old writer: 1 run); the mode's one-time setup (base line, auxiliary
-ODE) is done before the first level, as in benchmarks/RECOVERY.md. Load average (1 min) before
-and after each row.
+Best of --repeat runs (the old writer: 1 run), wall and CPU seconds (user + system of this
+process: the cost, which other jobs on a shared machine change far less than the wall time);
+the mode's one-time setup (base line, auxiliary ODE) is done before the first level, as in
+benchmarks/RECOVERY.md. Load average (1 min) before and after each row.
 
     python3 benchmarks/fold_write.py [--levels 3 4 5 6 7] [--old-max 6] [--json out.json]
 """
@@ -80,6 +81,8 @@ def _old_array_text(block):
 
 
 def _old_stream(fh, value):
+    if isinstance(value, fold_export._Mesh):  # today's document names its mesh arrays; 189e9e6 held them
+        value = value.array()
     if isinstance(value, np.ndarray):
         fh.write("[")
         for k in range(0, len(value), fold_export.CHUNK):
@@ -127,20 +130,29 @@ def old_writer():
 
 # ---- measurement ----
 def _best(fn, repeat):
-    times = []
+    """(best wall seconds, best CPU seconds of this process: user + system, which other jobs on
+    a shared machine barely change), the last result."""
+    wall, cpu = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return (min(wall), min(cpu)), out
+
+
+def _cold():
+    """Forget the kept grid topology and mesh text: each timed write pays for them, as the first
+    file of a level does."""
+    fold_grid.grid_topology.cache_clear()
+    fold_export._mesh_text.cache_clear()
 
 
 def _writes(directory, k, arrays, label, repeat):
-    """Seconds for one file (the deformed state) and for the level's set of files."""
+    """Seconds for one file (the deformed state) and for the level's set of files, each from cold."""
     target = directory / "deformed.fold"
-    one, _ = _best(lambda: write_fold(target, arrays["pattern"], arrays["y"], warn=False), repeat)
-    fold_grid.grid_topology.cache_clear()  # the set pays for its topology once, as in a study
-    files, _ = _best(lambda: _write_fold(directory / "set", k, arrays, label), repeat)
+    one, _ = _best(lambda: (_cold(), write_fold(target, arrays["pattern"], arrays["y"], warn=False)), repeat)
+    files, _ = _best(lambda: (_cold(), _write_fold(directory / "set", k, arrays, label)), repeat)
     size = sum(p.stat().st_size for p in (directory / "set").iterdir())
     return one, files, size
 
@@ -174,6 +186,7 @@ def run(designs, levels, old_max, repeat):
             pattern = arrays["pattern"]
             rigid, _ = _best(lambda: mechanism_deformation(pattern, state), repeat)
             row = {"design": name, "level": k, "vertices": r["vertices"], "recovery_s": recovery, "rigid_s": rigid}
+            # each *_s entry is [wall, cpu] seconds; the ratios are of CPU seconds
             with tempfile.TemporaryDirectory() as tmp:
                 new_dir, old_dir = pathlib.Path(tmp) / "new", pathlib.Path(tmp) / "old"
                 new_dir.mkdir()
@@ -186,12 +199,12 @@ def run(designs, levels, old_max, repeat):
                     if k == min(levels):
                         assert all(_same_values(new_dir / "set" / p.name, old_dir / "set" / p.name)
                                    for p in (new_dir / "set").iterdir()), "old and new files differ in value"
-            row["file_over_recovery"] = row["file_s"] / recovery
-            row["set_over_recovery"] = row["set_s"] / recovery
-            row["file_over_rigid"] = row["file_s"] / rigid
+            row["file_over_recovery"] = row["file_s"][1] / recovery[1]
+            row["set_over_recovery"] = row["set_s"][1] / recovery[1]
+            row["file_over_rigid"] = row["file_s"][1] / rigid[1]
             if "old_file_s" in row:
-                row["old_over_new_file"] = row["old_file_s"] / row["file_s"]
-                row["old_over_new_set"] = row["old_set_s"] / row["set_s"]
+                row["old_over_new_file"] = row["old_file_s"][1] / row["file_s"][1]
+                row["old_over_new_set"] = row["old_set_s"][1] / row["set_s"][1]
             row["load_average"] = [load_before, os.getloadavg()[0]]
             rows.append(row)
             print(json.dumps(row), flush=True)

@@ -17,6 +17,7 @@ import ear from "rabbit-ear";
 const require = createRequire(import.meta.url);
 const FOLD = require("fold");
 const SMALL_EDGES = 500; // planarity checks are O(E^2) in Rabbit Ear
+const RABBIT_EAR_VERTICES = 20000; // its graph build + validate() did not finish in 10 min at 66,049 vertices
 const OS_WORK_LIMIT = 5e8; // Origami Simulator's crease search is O(E F); skipped above this
 const DEG = 180 / Math.PI;
 
@@ -196,12 +197,15 @@ function checkFile(file, siblings) {
   const reference = fr.find((f) => /reference/.test(f.frame_title || "") && f.vertices_coords[0].length === 3) || siblings.reference;
   fr.forEach((frame, n) => {
     const fold_counts = [FOLD.filter.numVertices(frame), FOLD.filter.numEdges(frame), FOLD.filter.numFaces(frame)];
+    const parts = [`FOLD lib counts ${fold_counts.join("/")} ${fold_counts[0] === exp.v && fold_counts[1] === exp.e && fold_counts[2] === exp.f ? "ok" : "MISMATCH"}`];
+    if (exp.v > RABBIT_EAR_VERTICES) {
+      parts.push(`assignments ${JSON.stringify(assignmentCounts(frame))}; Rabbit Ear not run (over ${RABBIT_EAR_VERTICES} vertices)`);
+      lines.push(`  frame ${n}: ${parts.join("; ")}`);
+      return;
+    }
     const re = rabbitEar(frame, exp);
-    const parts = [
-      `FOLD lib counts ${fold_counts.join("/")} ${fold_counts[0] === exp.v && fold_counts[1] === exp.e && fold_counts[2] === exp.f ? "ok" : "MISMATCH"}`,
-      `Rabbit Ear validate=${re.valid} duplicate-vertices=${re.duplicateVertices} counts ${re.counts.join("/")} ${re.countsOk ? "ok" : "MISMATCH"}`,
-      `assignments ${JSON.stringify(assignmentCounts(frame))} known=${re.assignmentsKnown} angle/assignment disagreements=${re.angleAssignmentMismatches}`,
-    ];
+    parts.push(`Rabbit Ear validate=${re.valid} duplicate-vertices=${re.duplicateVertices} counts ${re.counts.join("/")} ${re.countsOk ? "ok" : "MISMATCH"}`,
+      `assignments ${JSON.stringify(assignmentCounts(frame))} known=${re.assignmentsKnown} angle/assignment disagreements=${re.angleAssignmentMismatches}`);
     const classes = frame.frame_classes || [];
     if (classes.includes("creasePattern")) {
       if (frame.edges_vertices.length <= SMALL_EDGES) {

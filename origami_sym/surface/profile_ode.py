@@ -26,6 +26,7 @@ d/ds[(lambda_u'/lambda_v) theta'] = c_tau^2 lambda_v/lambda_u^3 + c_kappa^2 lamb
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
@@ -34,6 +35,13 @@ from scipy.integrate import solve_ivp
 
 from origami_sym.errors import OrigamiSymError
 from origami_sym.surface.coefficients import Coefficients, m_matrix
+from origami_sym.surface.theta_table import DEGREE
+from origami_sym.surface.theta_table import build as build_table
+
+#: the coefficient table is used when it deviates from the direct evaluation by at most this
+#: (relative to each channel's size; the direct c'(theta) itself is noisy at ~1e-12 near the
+#: interval ends, benchmarks/SOFT_MODE.md)
+TABLE_ERROR_MAX = 1e-10
 
 
 class SoftModeError(OrigamiSymError, ValueError):
@@ -208,6 +216,53 @@ def _integrate(rhs, y0, s_range, events, names, rtol, atol, method):
     return pieces, nfev
 
 
+def _general_channels(coeffs, a, b):
+    """theta (m,) -> (m, 11): Lambda (4), c, c', adj(D) M(theta, (a, b)) (4), det D: everything
+    eq:theODEForExamples needs of theta (D = b M_v0 - a M_u0; module docstring)."""
+    gvec = np.array([a, b])
+
+    def fun(th):
+        c = coeffs.evaluate(th)
+        bq = b * b * c.p + a * a * c.q
+        cc = -bq / c.A
+        dcc = -(b * b * c.dp + a * a * c.dq) / c.A + bq * c.dA / c.A ** 2
+        D = b * c.M_v0 - a * c.M_u0
+        adj = np.stack([np.stack([D[..., 1, 1], -D[..., 0, 1]], -1), np.stack([-D[..., 1, 0], D[..., 0, 0]], -1)], -2)
+        det = D[..., 0, 0] * D[..., 1, 1] - D[..., 0, 1] * D[..., 1, 0]
+        m = th.shape[0]
+        return np.concatenate([c.Lambda.reshape(m, 4), cc[:, None], dcc[:, None],
+                               (adj @ m_matrix(c, gvec)).reshape(m, 4), det[:, None]], -1)
+
+    return fun
+
+
+def _tabulated(coeffs, fun, margin):
+    """(channels(theta) for one theta, the table or None): the coefficient channels ``fun`` from a
+    :mod:`~origami_sym.surface.theta_table` on the interval shrunk by margin/2 (the events stop
+    the integration at the margin), directly from the mechanism elsewhere (an RK stage beyond
+    the table) and for designs without a known interval."""
+    table = None
+    if coeffs.interval is not None:
+        lo, hi = coeffs.interval
+        table = build_table(fun, lo + 0.5 * margin, hi - 0.5 * margin)
+        if table is not None and not table.error <= TABLE_ERROR_MAX:
+            table = None
+
+    def channels(th):
+        th = float(th)
+        if table is not None and th in table:
+            return table(th)
+        return fun(np.array([th]))[0]
+
+    return channels, table
+
+
+def _table_info(table):
+    if table is None:
+        return None
+    return {"pieces": table.pieces, "degree": DEGREE, "range": [table.lo, table.hi], "error": table.error}
+
+
 def solve_profile(coeffs, direction, theta0, zeta0, kappa0, tau0, s_range, rtol=1e-12, atol=1e-14,
                   method="DOP853", margin=1e-3, degeneracy_tol=1e-3):
     """Solve eq:theODEForExamples from s = 0 to both ends of ``s_range``.
@@ -223,43 +278,38 @@ def solve_profile(coeffs, direction, theta0, zeta0, kappa0, tau0, s_range, rtol=
         raise SoftModeError(f"the s range {s_range} must contain s = 0 (where the initial data are given)")
     _check_theta(coeffs, theta0, margin)
     a, b = float(coeffs.U0[:, 0] @ s_t), float(coeffs.U0[:, 1] @ s_t)
-    gvec = np.array([a, b])
-
-    def cfun(th):
-        c = coeffs.evaluate(th)
-        return -(b * b * c.p + a * a * c.q) / c.A
-
-    def dfun(th):
-        c = coeffs.evaluate(th)
-        return np.linalg.det(b * c.M_v0 - a * c.M_u0)
-
     c0 = coeffs.evaluate(theta0)
     scale = (b * b * abs(c0.p) + a * a * abs(c0.q)) / c0.A
-    if not abs(cfun(theta0)) > degeneracy_tol * max(scale, 1e-300):
+    c_theta0 = -(b * b * c0.p + a * a * c0.q) / c0.A  # directly, not from the table
+    if not abs(c_theta0) > degeneracy_tol * max(scale, 1e-300):
         raise SoftModeError(
             f"degenerate direction s~ = {s_t.tolist()} at theta = {theta0:.6g}: the Gamma-coefficient "
-            f"c = -(b^2 u.u' + a^2 v.v')/A = {cfun(theta0):.3e} vanishes (a = u0~.s~ = {a:.6g}, b = v0~.s~ = {b:.6g}); "
+            f"c = -(b^2 u.u' + a^2 v.v')/A = {c_theta0:.3e} vanishes (a = u0~.s~ = {a:.6g}, b = v0~.s~ = {b:.6g}); "
             "Appendix C needs c != 0 and det[(s~.v0~)M_v0 - (s~.u0~)M_u0] != 0")
+    channels, table = _tabulated(coeffs, _general_channels(coeffs, a, b), margin)
+
+    def cfun(th):
+        return channels(th)[4]
+
+    def dfun(th):
+        return channels(th)[10]
 
     def rhs(s, y):
         th, zeta, kappa, tau = y
-        c = coeffs.evaluate(th)
-        if not np.isfinite(c.A):
+        L00, L01, L10, L11, cc, dcc, n00, n01, n10, n11, det = channels(th).tolist()
+        if not math.isfinite(cc):
             return np.full(4, np.nan)
-        cc = -(b * b * c.p + a * a * c.q) / c.A
-        dcc = -(b * b * c.dp + a * a * c.dq) / c.A + (b * b * c.p + a * a * c.q) * c.dA / c.A ** 2
-        kt = np.array([kappa, tau])
-        quad = kt @ c.Lambda @ kt
-        D = b * c.M_v0 - a * c.M_u0
-        dkt = zeta * np.linalg.solve(D, m_matrix(c, gvec) @ kt)
-        return np.array([zeta, (quad - zeta * zeta * dcc) / cc, dkt[0], dkt[1]])
+        quad = kappa * (L00 * kappa + L01 * tau) + tau * (L10 * kappa + L11 * tau)
+        # (kappa', tau') = zeta D^-1 M (kappa, tau), D^-1 = adj(D)/det D (the table holds adj(D) M)
+        return np.array([zeta, (quad - zeta * zeta * dcc) / cc, zeta * (n00 * kappa + n01 * tau) / det,
+                         zeta * (n10 * kappa + n11 * tau) / det])
 
     evs, names = _events(coeffs, theta0, margin, cfun, dfun, degeneracy_tol)
     pieces, nfev = _integrate(rhs, np.array([theta0, zeta0, kappa0, tau0]), s_range, evs, names, rtol, atol,
                               method)
     return Profile(coeffs, s_t, a, b, s_range, pieces, "general",
                    {"theta": theta0, "zeta": zeta0, "kappa": kappa0, "tau": tau0},
-                   {"rtol": rtol, "atol": atol, "method": method}, nfev)
+                   {"rtol": rtol, "atol": atol, "method": method, "coefficient_table": _table_info(table)}, nfev)
 
 
 def is_orthogonal(coeffs, tol=1e-12):

@@ -50,7 +50,6 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import numpy as np
-import sympy as sp
 
 from origami_sym.kinematics.numeric import NumericMechanism, cross, dot
 from origami_sym.tensors import bending
@@ -83,9 +82,7 @@ class Coefficients:
         self.gauge = gauge
         iv = self.mechanism.interval
         self.interval = (float(iv[0]), float(iv[1])) if iv is not None else None
-        vecs = design.intrinsic_vectors
-        self.moduli = np.array([float(sp.N(b, 30)) for b in
-                                bending.bending_moduli(vecs, hessians, printed=printed_moduli)])
+        self.moduli = float_moduli(design.floats, hessians, printed=printed_moduli)
         u0 = np.array([float(x) for x in design.u0][:2])
         v0 = np.array([float(x) for x in design.v0][:2])
         self.U0 = np.stack([u0, v0], axis=1)  # columns u0~, v0~
@@ -203,20 +200,45 @@ _GENERATED = ("Gamma", "Lambda", "M_u0", "M_v0", "dM_u0", "dM_v0", "K_u0", "K_v0
 
 
 def _generated_module(design):
-    """The generated module (origami_sym.codegen.load) of a bundled design, or None."""
+    """The generated module (origami_sym.codegen.load) of a bundled design, or None: the one whose
+    header records this design's signature (origami_sym.designs.signature; reading the headers
+    is cheaper than parsing every bundled design)."""
+    from origami_sym.codegen import load
     from origami_sym.codegen.generator import BUNDLED
-    from origami_sym.designs.parse import parse_design
+    from origami_sym.codegen.header import read_header
+    from origami_sym.codegen.loader import find
+    from origami_sym.designs.signature import design_signature
 
-    for slug, (text, _) in BUNDLED.items():
-        ref = parse_design(text)
-        if ref.t_r == design.t_r:
-            from origami_sym.codegen import load
-
-            try:
+    want = f"sha256:{design_signature(design)}"
+    for slug in BUNDLED:
+        try:
+            if read_header(find(slug)).get("design-signature") == want:
                 return load(slug)
-            except Exception:  # a missing/unloadable module only means: use the numeric path
-                return None
+        except Exception:  # a missing/unloadable module only means: use the numeric path
+            return None
     return None
+
+
+def float_moduli(t_r, hessian_spec=None, printed=False):
+    """b_1..b_4 of :func:`origami_sym.tensors.bending.bending_moduli` in float64 from the float
+    crease vectors ``t_r`` (4, 3): every term is rotation-invariant, so ``design.floats`` serves.
+    b_i = |t_i x t_j| (b^a, b^b).H_i.(b^a, b^b) / (2 |u0 x v0|), b_ij^-+ = |t_i -+ t_j|; the
+    printed form has (b^a, b^b) scaled by |t_i x t_j| (tensors/bending.py)."""
+    t = np.asarray(t_r, dtype=float)
+    area0 = np.linalg.norm(np.cross(t[0] - t[2], t[1] - t[3]))
+    out = []
+    for (i, j), H in zip(bending.PANELS, bending.hessians(hessian_spec)):
+        ti, tj = t[i - 1], t[j - 1]
+        bm, bp = np.linalg.norm(ti - tj), np.linalg.norm(ti + tj)
+        vec = np.array([bm, bp] if bending.ORDER_MINUS_FIRST[(i, j)] else [bp, bm])
+        panel_area = np.linalg.norm(np.cross(ti, tj))
+        Hf = np.array(H.tolist(), dtype=float)
+        if printed:
+            vec = vec * panel_area
+            out.append(vec @ Hf @ vec / (2 * area0))
+        else:
+            out.append(panel_area * (vec @ Hf @ vec) / (2 * area0))
+    return np.array(out)
 
 
 _FIELDS = ("u", "v", "du", "dv", "A", "dA", "p", "q", "dp", "dq", "Gamma", "Gamma_u0", "Gamma_v0", "Lambda",
@@ -251,4 +273,4 @@ def m_matrix_printed(c, gvec):
     return np.stack([np.stack([M11, M12], -1), np.stack([M21, M22], -1)], -2)
 
 
-__all__ = ["Coefficients", "m_matrix", "m_matrix_printed"]
+__all__ = ["Coefficients", "float_moduli", "m_matrix", "m_matrix_printed"]

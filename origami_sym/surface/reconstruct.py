@@ -121,13 +121,31 @@ class ChebProfile:
         s = np.asarray(s, dtype=float)
         c = self.dcoef if derivative else self.coef
         names = CHANNELS if channels is None else tuple(channels)
-        if channels is not None:  # a Clenshaw pass costs the same per column: skip the unused ones
+        if channels is not None:  # fewer columns, a smaller product: skip the unused ones
             c = c[:, np.concatenate([np.arange(self.slices[k].start, self.slices[k].stop) for k in names])]
-        out = np.moveaxis(npcheb.chebval(self._to_x(s), c, tensor=True), 0, -1)  # s.shape + (C,)
+        out = _chebyshev_sum(self._to_x(s).reshape(-1), c).reshape(s.shape + (c.shape[1],))
         if raw:
             return out
         off = np.cumsum([0] + [_SIZES[k] for k in names])
         return {k: (out[..., off[i]] if _SIZES[k] == 1 else out[..., off[i]:off[i + 1]]) for i, k in enumerate(names)}
+
+
+_VANDER_BLOCK = 4096  # points per Vandermonde matrix: (4096, n) floats stay a few MB
+# rows per matrix product: small enough that OpenBLAS keeps it on one thread - on the loaded
+# 2-CPU machine its threaded GEMM took 24 ms instead of 0.2 ms for 625 points
+_GEMM_ROWS = 64
+
+
+def _chebyshev_sum(x, c):
+    """sum_k c[k] T_k(x) for x (m,), c (n, C) -> (m, C): the Vandermonde matrix (three-term
+    recurrence) times c, a matrix product for all channels - several times faster than a
+    Clenshaw pass per coefficient over every channel (numpy's chebval), same rounding level."""
+    out = np.empty((x.size, c.shape[1]))
+    for i in range(0, x.size, _VANDER_BLOCK):
+        V = npcheb.chebvander(x[i:i + _VANDER_BLOCK], c.shape[0] - 1)
+        for j in range(0, V.shape[0], _GEMM_ROWS):
+            out[i + j:i + j + _GEMM_ROWS] = V[j:j + _GEMM_ROWS] @ c
+    return out
 
 
 # -- quaternions ---------------------------------------------------------------------------------

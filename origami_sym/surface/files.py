@@ -12,7 +12,6 @@ along u0~, v0~, eq:effPDE3); s_tilde (2,); U0 (2,2) (columns u0~, v0~).
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -45,17 +44,12 @@ def write_mode_files(mode, checks, directory, figure=True):
     out = Path(directory)
     write_npz(mode, out / "mode.npz")
     if figure:
-        os.environ.setdefault("MPLBACKEND", "Agg")
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         from origami_sym.surface.plotting import mode_figure, save_figure
 
-        fig = mode_figure(mode, mode.params.get("kind"), checks.get("energy", {}).get("E", float("nan")))
+        # a bare Figure drawn by Agg straight into the files: no pyplot, no GUI backend, nothing to close
+        fig = mode_figure(mode, mode.params.get("kind"), checks.get("energy", {}).get("E", float("nan")),
+                          pyplot=False)
         save_figure(fig, out / "mode")
-        plt.close(fig)
         checks["figures"] = ["mode.png", "mode.svg"]  # beside checks.json (the directory is staged)
     atomic_write_text(out / "checks.json", json_dumps(checks))
     return checks

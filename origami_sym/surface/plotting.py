@@ -8,10 +8,17 @@
   range otherwise (a range of +-0.03 around data in -0.038..-0.037 would paint one colour).
   Values constant to 1e-9 relative get a uniform colour and the colour bar says so.
 - SVG output is deterministic (no date, fixed hash salt), so regenerated figures do not churn.
+
+Speed (issue 15, benchmarks/SOFT_MODE.md): figures are bare ``matplotlib.figure.Figure``
+objects unless the caller already works with pyplot (a notebook shows pyplot's figures), so
+``origami-sym soft-mode`` never imports pyplot; :func:`save_figure` draws the PNG once and
+crops it to the tight box found in that draw, and gives the SVG the same box (a tight
+``savefig`` lays every format out twice).
 """
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -51,13 +58,12 @@ def colour_scale(fields):
 
 def plot_mode(mode, ax, title=None, colouring="gauss", scale=None):
     """Draw one mode on a 3D axis; ``scale`` from :func:`colour_scale` (default: its own)."""
-    import matplotlib.pyplot as plt
-    from matplotlib import colors, ticker
+    from matplotlib import colormaps, colors, ticker
 
     y = mode.y_eff
     field = colour_field(mode, colouring)
     norm, cmap_name, constant = scale or colour_scale([field])
-    cmap = plt.get_cmap(cmap_name)
+    cmap = colormaps[cmap_name]
     cells = 0.25 * (field[:-1, :-1] + field[1:, :-1] + field[:-1, 1:] + field[1:, 1:])
     rgba = cmap(norm(cells))
     if constant:
@@ -91,11 +97,10 @@ def _cell_normals(y):
 
 def colour_bar(fig, scale, colouring="gauss"):
     """One colour bar in its own strip at the right edge (never over a panel's labels)."""
-    import matplotlib.pyplot as plt
-    from matplotlib import cm
+    from matplotlib import cm, colormaps
 
     norm, cmap_name, constant = scale
-    sm = cm.ScalarMappable(norm=norm, cmap=plt.get_cmap(cmap_name))
+    sm = cm.ScalarMappable(norm=norm, cmap=colormaps[cmap_name])
     label = COLOURINGS[colouring]
     if constant:
         label += f" (constant, {0.5 * (norm.vmin + norm.vmax):.4g})"
@@ -105,12 +110,25 @@ def colour_bar(fig, scale, colouring="gauss"):
     return bar
 
 
-def modes_figure(panels, colouring="gauss", ncols=3):
-    """One figure of several modes with one shared colour scale; ``panels``: (mode, title) pairs."""
-    import matplotlib.pyplot as plt
+def new_figure(figsize, pyplot=None):
+    """A figure managed by pyplot when ``pyplot`` (default: when the caller has imported pyplot,
+    so a notebook shows it), else a bare Figure that no backend holds on to."""
+    if pyplot is None:
+        pyplot = "matplotlib.pyplot" in sys.modules
+    if pyplot:
+        import matplotlib.pyplot as plt
 
+        return plt.figure(figsize=figsize)
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
+
+
+def modes_figure(panels, colouring="gauss", ncols=3, pyplot=None):
+    """One figure of several modes with one shared colour scale; ``panels``: (mode, title) pairs;
+    ``pyplot`` as in :func:`new_figure`."""
     nrows = -(-len(panels) // ncols)
-    fig = plt.figure(figsize=(4.6 * ncols + 1.2, 4.0 * nrows))
+    fig = new_figure((4.6 * ncols + 1.2, 4.0 * nrows), pyplot)
     fields = [colour_field(m, colouring) for m, _ in panels]
     scale = colour_scale(fields)
     for k, (mode, title) in enumerate(panels):
@@ -129,29 +147,55 @@ def design_caption(design):
     return "creases " + ", ".join(f"t{i + 1}r={r}" for i, r in enumerate(rows))
 
 
-def mode_figure(mode, kind, energy, colouring="gauss"):
+def mode_figure(mode, kind, energy, colouring="gauss", pyplot=None):
     """The single-mode figure: names the design parameters, the mode and its energy."""
     fig = modes_figure([(mode, f"{design_caption(mode.design)}\n{kind} mode, "
-                               rf"$E_{{\mathrm{{eff}}}}$ = {energy:.6g}")], colouring=colouring, ncols=1)
+                               rf"$E_{{\mathrm{{eff}}}}$ = {energy:.6g}")], colouring=colouring, ncols=1,
+                       pyplot=pyplot)
     fig.set_size_inches(7.0, 5.4)
     return fig
 
 
-def save_figure(fig, stem):
-    """``stem``.png (150 dpi) and ``stem``.svg, each written atomically; the SVG is
-    byte-reproducible (no date, fixed hash salt). Returns both paths."""
+def save_figure(fig, stem, dpi=150):
+    """``stem``.png (``dpi``) and ``stem``.svg, both cropped to the figure's tight box (as
+    ``bbox_inches="tight"``) and written atomically; the SVG is byte-reproducible (no date,
+    fixed hash salt). Returns both paths.
+
+    One Agg draw gives the PNG's pixels and the tight box, which is cut out of them; the SVG
+    is drawn once with that box. (A box reaching beyond the figure cannot be cut out of its
+    pixels: then the PNG is drawn again with the box, as savefig does.)"""
     import io
 
     import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.image import imsave
 
     from origami_sym.outputs import atomic_write_bytes
 
     stem = Path(stem)
-    paths = []
     with matplotlib.rc_context({"svg.hashsalt": "origami-sym"}):
-        for suffix, options in ((".png", {"dpi": 150, "metadata": {"Software": None}}),
-                                (".svg", {"metadata": {"Date": None, "Creator": None}})):
-            buffer = io.BytesIO()
-            fig.savefig(buffer, format=suffix[1:], bbox_inches="tight", **options)
-            paths.append(str(atomic_write_bytes(stem.with_suffix(suffix), buffer.getvalue())))
-    return paths
+        original, figure_dpi = fig.canvas, fig.dpi
+        try:
+            canvas = FigureCanvasAgg(fig)
+            fig.dpi = dpi
+            canvas.draw()
+            box = fig.get_tightbbox(canvas.get_renderer()).padded(matplotlib.rcParams["savefig.pad_inches"])
+            width, height = fig.get_size_inches()
+            png = io.BytesIO()
+            if 0 <= box.x0 and 0 <= box.y0 and box.x1 <= width and box.y1 <= height:
+                pixels = np.asarray(canvas.buffer_rgba())
+                rows = pixels.shape[0]
+                cut = pixels[int(rows - round(box.y1 * dpi)):int(rows - round(box.y0 * dpi)),
+                             int(round(box.x0 * dpi)):int(round(box.x1 * dpi))]
+                imsave(png, cut, format="png", dpi=dpi, metadata={"Software": None})
+            else:
+                fig.savefig(png, format="png", dpi=dpi, bbox_inches=box, metadata={"Software": None})
+        finally:
+            fig.dpi = figure_dpi
+            fig.set_canvas(original)
+        svg = io.BytesIO()
+        fig.savefig(svg, format="svg", bbox_inches=box, metadata={"Date": None, "Creator": None})
+    return [str(atomic_write_bytes(stem.with_suffix(".png"), png.getvalue())),
+            str(atomic_write_bytes(stem.with_suffix(".svg"), svg.getvalue()))]
+
+

@@ -235,3 +235,67 @@ def test_cli_soft_mode_writes_files(tmp_path):
     checks = json.loads((tmp_path / "checks.json").read_text())
     assert checks["all_passed"] and set(TOLERANCES) <= set(checks["verdict"])
     assert (tmp_path / "mode.png").stat().st_size > 1000 and (tmp_path / "mode.svg").exists()
+
+
+# -- the fast paths (issue 15) agree with the direct ones ---------------------------------------------
+def test_theta_table_against_closed_form():
+    """Piecewise Chebyshev table of functions with a square-root branch point 1e-4 beyond the
+    range end (the pieces must shrink there) and an identically zero channel."""
+    from origami_sym.surface.theta_table import build
+
+    def fun(th):
+        return np.stack([np.sqrt(1.0001 - th), np.sin(3 * th) + 2, 0 * th], -1)
+
+    table = build(fun, -1.0, 1.0)
+    assert table is not None and table.pieces > 4
+    assert min(np.diff(table.breaks)) < 0.05  # halved towards the singular end only
+    th = np.random.default_rng(7).uniform(-1, 1, 2000)
+    exact = fun(th)
+    size = np.max(np.abs(exact), axis=0)[:2]
+    assert np.max(np.abs(table.many(th)[:, :2] - exact[:, :2]) / size) < 1e-13
+    assert np.max(np.abs([table(t) - e for t, e in zip(th[:50], exact[:50])])) < 1e-13
+    assert np.all(table.many(th)[:, 2] == 0)
+    assert table.error < 1e-13
+    pole = build(lambda th: np.stack([1 / (th - 0.3 - 1e-9)], -1), -1.0, 1.0)  # refused, or its error says so
+    assert pole is None or pole.error > 1e-6
+
+
+@pytest.mark.parametrize("name,theta0", [("Miura", 1.0), ("Eggbox", 0.0), ("generic", 0.6)])
+def test_tabulated_profile_agrees_with_direct_evaluation(designs, name, theta0, monkeypatch):
+    """The ODE with its theta-coefficients from the table vs evaluated through the mechanism at
+    every right-hand-side call (the route before issue 15)."""
+    import origami_sym.surface.profile_ode as profile_ode
+
+    C = Coefficients(designs[name])
+    args = (C, "v", theta0, 0.05, 0.2, 0.1, (-1.0, 1.0))
+    fast = solve_profile(*args)
+    info = fast.params["coefficient_table"]
+    assert info is not None and info["error"] < 1e-11 and info["pieces"] >= 1
+    monkeypatch.setattr(profile_ode, "build_table", lambda *a, **k: None)
+    direct = solve_profile(*args)
+    assert direct.params["coefficient_table"] is None
+    s = np.linspace(-1.0, 1.0, 41)
+    a, b = np.array(fast.state(s)), np.array(direct.state(s))
+    assert np.max(np.abs(a - b)) < 1e-10
+    assert np.ptp(a[0]) > 1e-2  # theta really varies
+
+
+def test_float_moduli_against_exact(designs):
+    from origami_sym.surface.coefficients import float_moduli
+    from origami_sym.tensors.bending import bending_moduli
+
+    for d in designs.values():
+        for spec, printed in ((None, False), ((2, R(1, 3), 1), False), (None, True)):
+            exact = np.array([float(sp.N(b, 30)) for b in bending_moduli(d.intrinsic_vectors, spec, printed=printed)])
+            assert np.max(np.abs(float_moduli(d.floats, spec, printed=printed) - exact) / exact) < 1e-14
+
+
+def test_chebyshev_profile_against_clenshaw(fig9):
+    from numpy.polynomial import chebyshev as npcheb
+
+    cheb = fig9[("Miura", "mixed")][0].cheb
+    s = np.linspace(cheb.lo, cheb.hi, 333)
+    ref = np.moveaxis(npcheb.chebval(cheb._to_x(s), cheb.coef, tensor=True), 0, -1)
+    assert np.max(np.abs(cheb(s, raw=True) - ref)) < 1e-13 * max(1.0, np.max(np.abs(ref)))
+    d = cheb(s, derivative=True, channels=("theta",))["theta"]
+    assert np.max(np.abs(d - npcheb.chebval(cheb._to_x(s), cheb.dcoef[:, 0]))) < 1e-12

@@ -84,7 +84,7 @@ def print_json(obj):
 
 
 def design_help() -> str:
-    from origami_sym.designs.parse import DESIGN_SYNTAX_HELP
+    from origami_sym.designs.syntax import DESIGN_SYNTAX_HELP
 
     return DESIGN_SYNTAX_HELP
 

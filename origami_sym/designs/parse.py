@@ -47,6 +47,7 @@ import sympy as sp
 
 from origami_sym.designs import presets
 from origami_sym.designs.design import Design
+from origami_sym.designs.syntax import DESIGN_SYNTAX_HELP  # noqa: F401 - where callers found it
 from origami_sym.errors import ParseError
 
 MAX_TEXT_LENGTH = 10_000
@@ -58,15 +59,6 @@ MAX_FILE_BYTES = 1_000_000
 # digits, below Python's int-to-str limit (4300 digits) that printing a design would hit
 MAX_NUMBER_BITS = 10_000
 
-DESIGN_SYNTAX_HELP = """\
-DESIGN is one of
-  miura(l=1, w=1, alpha=2*pi/3, fold=pi/6)
-  eggbox(l=1, w=1, alpha=2*pi/3)                     (optional fold=...)
-  vectors(t1=[..], t2=[..], t3=[..], t4=[..])        (optional frame="auto" | "check")
-  sector_angles(angles=[a12, a23, a34, a41], lengths=[1, 1, 1, 1], fold=pi/6, branch=1)
-  path/to/design.toml   (preset = "miura" + [parameters], or a [vectors] table)
-Numbers: integers, fractions (1/3 stays exact), pi, E, + - * / **,
-sqrt sin cos tan asin acos atan Rational. A float literal (0.5) makes the design inexact."""
 
 _NAMES = {"pi": sp.pi, "E": sp.E}
 

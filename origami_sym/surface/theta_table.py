@@ -23,7 +23,7 @@ import numpy as np
 
 DEGREE = 24  # per piece; 25 first-kind Chebyshev points
 TOL = 1e-14  # relative coefficient tail accepted per piece and channel
-MAX_HALVINGS = 8  # a piece is never shorter than 2^-8 of the range
+MAX_HALVINGS = 20  # a piece is never shorter than 2^-20 of the range (rounding noise from there)
 # a channel below this fraction of the largest one is rounding noise (an off-diagonal zero
 # computed as 1e-17): measured against the largest channel, so it cannot stall the halving
 _NOISE = 1e-13
@@ -77,7 +77,7 @@ def _fit(values, n):
     return coef
 
 
-def build(fun, lo, hi, degree=DEGREE, tol=TOL, max_pieces=128):
+def build(fun, lo, hi, degree=DEGREE, tol=TOL, max_pieces=256):
     """A :class:`ThetaTable` of ``fun`` on [lo, hi], or None (no convergence, non-finite values).
 
     Each round evaluates ``fun`` once at the nodes of every piece still open."""

@@ -131,20 +131,36 @@ class ChebProfile:
 
 
 _VANDER_BLOCK = 4096  # points per Vandermonde matrix: (4096, n) floats stay a few MB
-# rows per matrix product: small enough that OpenBLAS keeps it on one thread - on the loaded
-# 2-CPU machine its threaded GEMM took 24 ms instead of 0.2 ms for 625 points
-_GEMM_ROWS = 64
+_FEW_POINTS = 2  # up to this many points the recurrence runs on Python floats
+
+
+def _vander(x, deg):
+    """numpy's chebvander(x, deg); for one or two points the same recurrence
+    T_k = T_(k-1) (2x) - T_(k-2) on Python floats - bit for bit the same numbers, without a
+    NumPy call per degree (the ODE right-hand sides ask for one point at a time)."""
+    if x.size > _FEW_POINTS:  # contiguous along k, like the rows below: einsum then sums alike
+        return np.ascontiguousarray(npcheb.chebvander(x, deg))
+    V = np.empty((x.size, deg + 1))
+    for j, xj in enumerate(x.tolist()):
+        x2, row = 2.0 * xj, [1.0, xj]
+        for _ in range(deg - 1):
+            row.append(row[-1] * x2 - row[-2])
+        V[j] = row[:deg + 1]
+    return V
 
 
 def _chebyshev_sum(x, c):
     """sum_k c[k] T_k(x) for x (m,), c (n, C) -> (m, C): the Vandermonde matrix (three-term
-    recurrence) times c, a matrix product for all channels - several times faster than a
-    Clenshaw pass per coefficient over every channel (numpy's chebval), same rounding level."""
+    recurrence) contracted with c - several times faster than a Clenshaw pass per coefficient
+    over every channel (numpy's chebval), same rounding level (tests/test_surface_modes.py).
+    einsum sums each (point, channel) entry on its own, so a value does not depend on which
+    other points or channels are asked with it (tests/test_recovery_fast_paths.py); a BLAS
+    product does (its edge rows and columns round differently), and on the loaded 2-CPU
+    machine OpenBLAS's threaded GEMM took 24 ms instead of 0.2 ms for 625 points."""
+    cT = np.ascontiguousarray(c.T)
     out = np.empty((x.size, c.shape[1]))
     for i in range(0, x.size, _VANDER_BLOCK):
-        V = npcheb.chebvander(x[i:i + _VANDER_BLOCK], c.shape[0] - 1)
-        for j in range(0, V.shape[0], _GEMM_ROWS):
-            out[i + j:i + j + _GEMM_ROWS] = V[j:j + _GEMM_ROWS] @ c
+        out[i:i + _VANDER_BLOCK] = np.einsum("mk,ck->mc", _vander(x[i:i + _VANDER_BLOCK], c.shape[0] - 1), cT)
     return out
 
 

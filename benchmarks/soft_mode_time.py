@@ -18,8 +18,9 @@ Chebyshev interpolant, Pfaff reconstruction, checks, energy quadrature, figure, 
 each timed on the first call (``cold``: includes the imports it triggers) and again in the same
 process (``warm``: the computation alone). ``--baseline TREE`` runs everything on TREE too
 (``PYTHONPATH=TREE``, e.g. ``git archive <commit> | tar -x -C TREE``), interleaved with this
-tree, so both see the same load. Results: benchmarks/results/soft_mode_time.json (see
-benchmarks/SOFT_MODE.md).
+tree, so both see the same load. Python bytecode is cached in a private directory
+(filled by a warm-up run), as in an installed package; ``--no-bytecode`` compiles every module
+in every run. Results: benchmarks/results/soft_mode_time.json (see benchmarks/SOFT_MODE.md).
 """
 
 from __future__ import annotations
@@ -111,9 +112,21 @@ def machine() -> dict:
     return info
 
 
+#: bytecode as an installed package has it (pip writes .pyc files at install time): a private
+#: cache directory, filled by a warm-up run; ``--no-bytecode`` compiles every module every run
+PYCACHE = pathlib.Path(tempfile.gettempdir()) / "origami-sym-bench-pycache"
+BYTECODE = True
+
+
 def _env(tree):
     env = dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg")
     env.pop("PYTHONSTARTUP", None)
+    if BYTECODE:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = str(PYCACHE)
+    else:
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
+        env.pop("PYTHONPYCACHEPREFIX", None)
     return env
 
 
@@ -191,6 +204,10 @@ def measure(trees, designs, repeat) -> dict:
                 res[label][key][sub] = r
 
     with tempfile.TemporaryDirectory() as tmp:
+        for tree in trees.values():  # warm-up: fills the bytecode cache, loads the files
+            for name in designs:
+                timed([py, "-m", "origami_sym", "soft-mode", DESIGNS[name], "--kind", "mixed", "--out",
+                       os.path.join(tmp, "warmup")], tree)
         for name in designs:
             record("soft_mode", [py, "-m", "origami_sym", "soft-mode", DESIGNS[name], "--kind", "mixed", "--out",
                                  os.path.join(tmp, name)], sub=name)
@@ -228,12 +245,16 @@ def main(argv=None):
     ap.add_argument("--only", nargs="+", choices=tuple(DESIGNS), default=list(DESIGNS))
     ap.add_argument("--baseline", type=pathlib.Path, default=None, help="an older source tree to time alongside")
     ap.add_argument("--no-write", action="store_true", help="print only; do not write the results file")
+    ap.add_argument("--no-bytecode", action="store_true",
+                    help="compile every module in every run (PYTHONDONTWRITEBYTECODE=1) instead of caching .pyc")
     args = ap.parse_args(argv)
+    global BYTECODE
+    BYTECODE = not args.no_bytecode
     trees = {"this": ROOT}
     if args.baseline is not None:
         trees = {"baseline": args.baseline.resolve(), "this": ROOT}
     results = {"machine": machine(), "load_before": os.getloadavg(), "designs": args.only, "repeat": args.repeat,
-               "target_s": TARGET_S, "trees": {}}
+               "target_s": TARGET_S, "bytecode_cached": BYTECODE, "trees": {}}
     results["trees"] = measure(trees, args.only, args.repeat)
     results["load_after"] = os.getloadavg()
     print(f"load average before {results['load_before']}, after {results['load_after']}")

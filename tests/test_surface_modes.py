@@ -234,6 +234,7 @@ def test_cli_soft_mode_writes_files(tmp_path):
         assert data[k].shape == (11, 9)
     checks = json.loads((tmp_path / "checks.json").read_text())
     assert checks["all_passed"] and set(TOLERANCES) <= set(checks["verdict"])
+    assert checks["params"]["coefficient_table"]["error"] < 1e-10  # the ODE's table, recorded
     assert (tmp_path / "mode.png").stat().st_size > 1000 and (tmp_path / "mode.svg").exists()
 
 

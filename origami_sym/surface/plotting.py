@@ -11,9 +11,8 @@
 
 Speed (issue 15, benchmarks/SOFT_MODE.md): figures are bare ``matplotlib.figure.Figure``
 objects unless the caller already works with pyplot (a notebook shows pyplot's figures), so
-``origami-sym soft-mode`` never imports pyplot; :func:`save_figure` draws the PNG once and
-crops it to the tight box found in that draw, and gives the SVG the same box (a tight
-``savefig`` lays every format out twice).
+``origami-sym soft-mode`` never imports pyplot; :func:`save_figure` finds the tight box once
+and gives it to the PNG and the SVG (a tight ``savefig`` lays every format out twice).
 """
 
 from __future__ import annotations
@@ -157,45 +156,31 @@ def mode_figure(mode, kind, energy, colouring="gauss", pyplot=None):
 
 
 def save_figure(fig, stem, dpi=150):
-    """``stem``.png (``dpi``) and ``stem``.svg, both cropped to the figure's tight box (as
+    """``stem``.png (``dpi``) and ``stem``.svg, both cut to the figure's tight box (as
     ``bbox_inches="tight"``) and written atomically; the SVG is byte-reproducible (no date,
     fixed hash salt). Returns both paths.
 
-    One Agg draw gives the PNG's pixels and the tight box, which is cut out of them; the SVG
-    is drawn once with that box. (A box reaching beyond the figure cannot be cut out of its
-    pixels: then the PNG is drawn again with the box, as savefig does.)"""
+    The tight box is found once, by a draw without rendering at the PNG's dpi, and given to
+    both formats (a tight ``savefig`` lays the figure out again for every format)."""
     import io
 
     import matplotlib
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.image import imsave
 
     from origami_sym.outputs import atomic_write_bytes
 
     stem = Path(stem)
     with matplotlib.rc_context({"svg.hashsalt": "origami-sym"}):
-        original, figure_dpi = fig.canvas, fig.dpi
+        figure_dpi = fig.dpi
         try:
-            canvas = FigureCanvasAgg(fig)
             fig.dpi = dpi
-            canvas.draw()
-            box = fig.get_tightbbox(canvas.get_renderer()).padded(matplotlib.rcParams["savefig.pad_inches"])
-            width, height = fig.get_size_inches()
-            png = io.BytesIO()
-            if 0 <= box.x0 and 0 <= box.y0 and box.x1 <= width and box.y1 <= height:
-                pixels = np.asarray(canvas.buffer_rgba())
-                rows = pixels.shape[0]
-                cut = pixels[int(rows - round(box.y1 * dpi)):int(rows - round(box.y0 * dpi)),
-                             int(round(box.x0 * dpi)):int(round(box.x1 * dpi))]
-                imsave(png, cut, format="png", dpi=dpi, metadata={"Software": None})
-            else:
-                fig.savefig(png, format="png", dpi=dpi, bbox_inches=box, metadata={"Software": None})
+            fig.draw_without_rendering()
+            box = fig.get_tightbbox().padded(matplotlib.rcParams["savefig.pad_inches"])
         finally:
             fig.dpi = figure_dpi
-            fig.set_canvas(original)
-        svg = io.BytesIO()
-        fig.savefig(svg, format="svg", bbox_inches=box, metadata={"Date": None, "Creator": None})
-    return [str(atomic_write_bytes(stem.with_suffix(".png"), png.getvalue())),
-            str(atomic_write_bytes(stem.with_suffix(".svg"), svg.getvalue()))]
-
-
+        paths = []
+        for suffix, options in ((".png", {"dpi": dpi, "metadata": {"Software": None}}),
+                                (".svg", {"metadata": {"Date": None, "Creator": None}})):
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=suffix[1:], bbox_inches=box, **options)
+            paths.append(str(atomic_write_bytes(stem.with_suffix(suffix), buffer.getvalue())))
+    return paths

@@ -86,6 +86,8 @@ class SoftMode:
                   "a": prof.a, "b": prof.b, "s_range": list(s_range)}
         if reduced:
             params.update(c_kappa=prof.params["c_kappa"], c_tau=prof.params["c_tau"])
+        else:  # pieces and measured deviation of the ODE's theta-coefficient table (None: not used)
+            params["coefficient_table"] = prof.params["coefficient_table"]
         return cls(design, C, prof, cheb, frames, domain, x, R, y, f, qn, params,
                    {"profile_s": t1 - t0, "chebyshev_s": t2 - t1, "pfaff_s": t3 - t2})
 

@@ -180,6 +180,9 @@ def _qmul_pure(q, om):
     return np.concatenate([-np.sum(qv * om, -1, keepdims=True), w * om + np.cross(qv, om)], -1)
 
 
+_PFAFF_CHANNELS = ("omega_u0", "omega_v0", "u", "v")
+
+
 class FrameIntegrator:
     """R_eff, y_eff of a 1D mode on a domain (two-step Pfaff integration)."""
 
@@ -196,7 +199,7 @@ class FrameIntegrator:
         def rhs(t, Y):
             Y = Y.reshape(-1, 7)
             x = x_of_t(t)
-            f = self.cheb(x @ self.s_tilde)
+            f = self.cheb(x @ self.s_tilde, channels=_PFAFF_CHANNELS)  # the 12 of 20 columns it needs
             om = ab[0] * f["omega_u0"] + ab[1] * f["omega_v0"]
             w = ab[0] * f["u"] + ab[1] * f["v"]
             R = quat_to_rot(Y[:, :4])

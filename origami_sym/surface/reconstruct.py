@@ -121,13 +121,47 @@ class ChebProfile:
         s = np.asarray(s, dtype=float)
         c = self.dcoef if derivative else self.coef
         names = CHANNELS if channels is None else tuple(channels)
-        if channels is not None:  # a Clenshaw pass costs the same per column: skip the unused ones
+        if channels is not None:  # fewer columns, a smaller product: skip the unused ones
             c = c[:, np.concatenate([np.arange(self.slices[k].start, self.slices[k].stop) for k in names])]
-        out = np.moveaxis(npcheb.chebval(self._to_x(s), c, tensor=True), 0, -1)  # s.shape + (C,)
+        out = _chebyshev_sum(self._to_x(s).reshape(-1), c).reshape(s.shape + (c.shape[1],))
         if raw:
             return out
         off = np.cumsum([0] + [_SIZES[k] for k in names])
         return {k: (out[..., off[i]] if _SIZES[k] == 1 else out[..., off[i]:off[i + 1]]) for i, k in enumerate(names)}
+
+
+_VANDER_BLOCK = 4096  # points per Vandermonde matrix: (4096, n) floats stay a few MB
+_FEW_POINTS = 2  # up to this many points the recurrence runs on Python floats
+
+
+def _vander(x, deg):
+    """numpy's chebvander(x, deg); for one or two points the same recurrence
+    T_k = T_(k-1) (2x) - T_(k-2) on Python floats - bit for bit the same numbers, without a
+    NumPy call per degree (the ODE right-hand sides ask for one point at a time)."""
+    if x.size > _FEW_POINTS:  # contiguous along k, like the rows below: einsum then sums alike
+        return np.ascontiguousarray(npcheb.chebvander(x, deg))
+    V = np.empty((x.size, deg + 1))
+    for j, xj in enumerate(x.tolist()):
+        x2, row = 2.0 * xj, [1.0, xj]
+        for _ in range(deg - 1):
+            row.append(row[-1] * x2 - row[-2])
+        V[j] = row[:deg + 1]
+    return V
+
+
+def _chebyshev_sum(x, c):
+    """sum_k c[k] T_k(x) for x (m,), c (n, C) -> (m, C): the Vandermonde matrix (three-term
+    recurrence) contracted with c - several times faster than a Clenshaw pass per coefficient
+    over every channel (numpy's chebval), same rounding level (tests/test_surface_modes.py).
+    einsum sums each (point, channel) entry on its own, so a value does not depend on which
+    other points or channels are asked with it (tests/test_recovery_fast_paths.py); a BLAS
+    product does (its edge rows and columns round differently), and on the loaded 2-CPU
+    machine OpenBLAS's threaded GEMM took 24 ms instead of 0.2 ms for 625 points."""
+    cT = np.ascontiguousarray(c.T)
+    out = np.empty((x.size, c.shape[1]))
+    for i in range(0, x.size, _VANDER_BLOCK):
+        out[i:i + _VANDER_BLOCK] = np.einsum("mk,ck->mc", _vander(x[i:i + _VANDER_BLOCK], c.shape[0] - 1), cT)
+    return out
 
 
 # -- quaternions ---------------------------------------------------------------------------------
@@ -146,6 +180,9 @@ def _qmul_pure(q, om):
     return np.concatenate([-np.sum(qv * om, -1, keepdims=True), w * om + np.cross(qv, om)], -1)
 
 
+_PFAFF_CHANNELS = ("omega_u0", "omega_v0", "u", "v")
+
+
 class FrameIntegrator:
     """R_eff, y_eff of a 1D mode on a domain (two-step Pfaff integration)."""
 
@@ -162,7 +199,7 @@ class FrameIntegrator:
         def rhs(t, Y):
             Y = Y.reshape(-1, 7)
             x = x_of_t(t)
-            f = self.cheb(x @ self.s_tilde)
+            f = self.cheb(x @ self.s_tilde, channels=_PFAFF_CHANNELS)  # the 12 of 20 columns it needs
             om = ab[0] * f["omega_u0"] + ab[1] * f["omega_v0"]
             w = ab[0] * f["u"] + ab[1] * f["v"]
             R = quat_to_rot(Y[:, :4])

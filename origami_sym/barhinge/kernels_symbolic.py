@@ -1,30 +1,41 @@
-"""SymPy derivation of the bar-and-hinge element kernels (Sec. 2.2): energy, gradient, Hessian.
+"""SymPy derivation of the bar-and-hinge element kernels (Sec. 2.2): the measures' jets.
 
-Two elements cover eq:TotalBarHingeEnergy:
+The panel energy of eq:TotalBarHingeEnergy is a quadratic form in six measures m = (eps_1..4,
+psi_1, psi_2), E = ws/2 eps.Hs eps + wb/2 psi.Hb psi, so by the chain rule
+grad E = J^T W m and Hess E = J^T W J + sum_k (W m)_k d2m_k with W = diag(ws Hs, wb Hb) and J,
+d2m the measures' first and second derivatives. Only those are derived and generated here; the
+contraction with the (user) Hessians is a few batched products at assembly
+(:mod:`origami_sym.barhinge.kernels`). Three element jets:
 
-* the **panel** (i, j) with corners y00 = y_{i,j}, y10 = y_{i+1,j}, y01 = y_{i,j+1},
-  y11 = y_{i+1,j+1} (12 coordinates): the four strains of eq:PanelStrain and the two bending
-  angles of eq:getBendAngles / eq:getBendAngles2, with the quadratic densities
-  E = ws/2 eps.Hs eps + wb/2 psi.Hb psi, ws = A l^alpha_s, wb = A l^alpha_b (user Hessians
-  Hs 4x4, Hb 2x2 as arguments, upper triangles row by row);
+* the **bar** strain of eq:PanelStrain, eps = |v| / L - 1 of one bar vector v (4 per panel:
+  edges a, b and diagonals p, q). It is *not* quadratic in the positions (a square root), but its
+  jet is tiny: value, gradient (3), Hessian upper (6) in v;
+* the **dihedral** angle of a panel, eq:getBendAngles / eq:getBendAngles2, as a function of three
+  edge vectors (e, a, d). With corners y00, y10, y01, y11 and a = y10 - y00, b = y01 - y00,
+  c = y11 - y10, d = y11 - y01, p = y11 - y00, q = y01 - y10: n1 = a x b = -(q x a),
+  m1 = d x c = -(q x d), n2 = a x c = -(p x a), m2 = d x b = -(p x d), so with
+  (X x a) x (X x d) = X ((X x a).d) and Binet-Cauchy the stable form atan2(e.(n x m)/|e|, n.m)
+  of :mod:`origami_sym.barhinge.energy` is, for both angles (e = q for psi_1, e = p for psi_2),
+
+      Theta(e, a, d) = atan2(S, C),  S = |e| det(e, a, d),  C = |e|^2 a.d - (e.a)(e.d).
+
+  Its jet in the 9 variables goes through (S, C) (the chain rule of theta = arg(C + i S)):
+  grad = (C grad S - S grad C)/r^2, Hess = (C Hess S - S Hess C)/r^2 - (g h^T + h g^T) with
+  r^2 = S^2 + C^2, g = grad theta, h = (S grad S + C grad C)/r^2; the edge vectors are
+  differences of corners, so the corner derivatives are the constant incidence map applied
+  at assembly;
 * the **hinge** angle of a crease (15 coordinates, vertices o, e, p, q, s): the signed angle
   from nA = (e - o) x (p - o) to nB = (s - q) x (o - q) about the crease e - o. With
   o = y_{i,j}, e = y_{i+1,j}, p = y_{i,j+1}, q = y_{i,j-1}, s = y_{i+1,j-1} it is beta_{i,j}
   of eq:getBetas; with o = y_{i,j}, e = y_{i,j+1}, p = y_{i+1,j}, q = y_{i-1,j},
   s = y_{i-1,j+1} both normals flip sign, so the same function is gamma_{i,j} of
-  eq:getGammas. (The two panels of a crease have 6 vertices; the normals n_{.,.,1} of
-  eq:getNormals use three corners of each, so 5 of them enter.) The fold density
+  eq:getGammas. (nB is not normal to the crease, so the dihedral form above does not apply.)
+  Its Hessian is derived by the chain rule through the angle as a function of (d, n, m)
+  (9 symbols), with d linear and n, m bilinear in the coordinates. The fold density
   ws/2 (beta - beta0, gamma - gamma0).Hf(...) couples two hinges of a vertex; it is composed
-  from the hinge jets by the chain rule at assembly (:mod:`origami_sym.barhinge.kernels`).
+  from the hinge jets by the chain rule at assembly (:mod:`origami_sym.equilibrium.assembly`).
 
-Every angle uses the stable form atan2(d.(n x m)/|d|, n.m) of :mod:`origami_sym.barhinge.energy`
-(equal to the printed arcsin below pi/2). Differentiating it twice directly through the 12 or
-15 coordinates swells the expressions (SymPy needs ~1 min and the CSE has >12000 operations
-for the panel alone), so the Hessians are derived by the chain rule through a small
-intermediate: the angle as a function of (d, n, m) (9 symbols, its gradient and 45-entry
-Hessian differentiated by SymPy), with d linear and n, m bilinear in the coordinates (their
-Jacobians and constant second derivatives also from SymPy). The expressions are exact; only
-the order of operations differs from a direct derivative.
+The expressions are exact; only the order of operations differs from a direct derivative.
 
 Domain: the formulas hold where every normal is nonzero (a nondegenerate panel) and the
 angle lies in the open interval (-pi, pi); at +-pi atan2 jumps by 2 pi (the crease folded
@@ -36,10 +47,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import sympy as sp
-
-#: (name, inputs, parameter names) of the generated kernels, in module order
-PANEL_PARAMS = ("iL0", "iL1", "iL2", "iL3", "ws", "wb") + tuple(f"Hs{k}" for k in range(10)) + ("Hb0", "Hb1", "Hb2")
-
 
 def _vec(symbols, k):
     return sp.Matrix(symbols[3 * k:3 * k + 3])
@@ -76,6 +83,12 @@ def _angle_through(Y, d, n, m):
     return angle.xreplace(sub), gY, HY
 
 
+def upper(M):
+    """Upper triangle of a square matrix, row by row (the order of the generated outputs)."""
+    k = M.shape[0]
+    return [M[i, j] for i in range(k) for j in range(i, k)]
+
+
 def _symmetric(entries, k):
     M = sp.zeros(k, k)
     it = iter(entries)
@@ -85,49 +98,77 @@ def _symmetric(entries, k):
     return M
 
 
-def upper(M):
-    """Upper triangle of a square matrix, row by row (the order of the generated outputs)."""
-    k = M.shape[0]
-    return [M[i, j] for i in range(k) for j in range(i, k)]
+def bar_jet():
+    """Bar vector v0:3, inverse reference length iL and the strain of eq:PanelStrain,
+    eps = iL |v| - 1, with its gradient (3) and Hessian (3 x 3) in v."""
+    V = sp.symbols("v0:3")
+    iL = sp.Symbol("iL")
+    eps = iL * sp.sqrt(sum(v**2 for v in V)) - 1
+    return V, iL, eps, [sp.diff(eps, v) for v in V], sp.hessian(eps, V)
+
+
+def _arg_jet(S, C, X):
+    """theta = atan2(S, C) with its gradient and Hessian in X, by the chain rule through
+    (S, C): theta = arg(C + i S)."""
+    r2 = S**2 + C**2
+    gS, gC = [sp.diff(S, x) for x in X], [sp.diff(C, x) for x in X]
+    g = [(C * gS[i] - S * gC[i]) / r2 for i in range(len(X))]
+    h = [(S * gS[i] + C * gC[i]) / r2 for i in range(len(X))]
+    hess = [(C * sp.diff(gS[i], X[j]) - S * sp.diff(gC[i], X[j])) / r2 - (g[i] * h[j] + h[i] * g[j])
+            for i in range(len(X)) for j in range(i, len(X))]
+    return sp.atan2(S, C), g, _symmetric(hess, len(X))
+
+
+@lru_cache(maxsize=1)
+def dihedral_jet():
+    """The panel angle Theta(e, a, d) = atan2(|e| det(e, a, d), |e|^2 a.d - (e.a)(e.d)) in the 9
+    symbols (e, a, d): value, gradient (9), Hessian (9 x 9) (psi_1: e = q, psi_2: e = p)."""
+    W = sp.symbols("e0:3 a0:3 d0:3")
+    e, a, d = sp.Matrix(W[0:3]), sp.Matrix(W[3:6]), sp.Matrix(W[6:9])
+    S = sp.sqrt(e.dot(e)) * e.cross(a).dot(d)
+    C = e.dot(e) * a.dot(d) - e.dot(a) * e.dot(d)
+    return (W,) + _arg_jet(S, C, W)
+
+
+#: corners 0..3 = y00, y10, y01, y11; the bars a, b, p, q of eq:PanelStrain as (tail, head)
+BARS = ((0, 1), (0, 2), (0, 3), (1, 2))
+#: the (e, a, d) edge vectors of psi_1 (e = q) and psi_2 (e = p), d = y11 - y01
+DIHEDRALS = (((1, 2), (0, 1), (2, 3)), ((0, 3), (0, 1), (2, 3)))
 
 
 @lru_cache(maxsize=1)
 def panel_expressions():
-    """Inputs (12 coordinates, parameters) and outputs (energy, its stretching part, gradient 12,
-    Hessian upper 78)."""
+    """Inputs (12 corner coordinates, 4 inverse bar lengths iL0:4) and outputs: the measures
+    m = (eps_1..4, psi_1, psi_2) (6), their corner Jacobian J (6 x 12, row by row), the bar
+    Hessians in the bar vectors (4 x 6, upper) and the angle Hessians in the corners (2 x 78, upper).
+
+    The edge vectors are differences of corners, v = Q Y with a constant Q, so the corner
+    derivatives are Q^T (jet in v) and Q^T (Hessian in v) Q: the jets are derived once in the
+    edge vectors and mapped (CSE keeps each jet entry as one intermediate)."""
     Y = sp.symbols("y0:12")
-    y00, y10, y01, y11 = (_vec(Y, k) for k in range(4))
-    a, b = y10 - y00, y01 - y00  # bottom, left edges
-    c, d = y11 - y10, y11 - y01  # right, top edges
-    p, q = y11 - y00, y01 - y10  # diagonals
-    P = sp.symbols(" ".join(PANEL_PARAMS))
-    iL, ws, wb, Hs, Hb = P[0:4], P[4], P[5], _symmetric(P[6:16], 4), _symmetric(P[16:19], 2)
-    # eq:PanelStrain: eps_k = |bar_k| / L_k - 1 for the bars a, b, p, q
-    eps, geps, heps = [], [], []
-    for k, bar in enumerate((a, b, p, q)):
-        e = sp.sqrt(bar.dot(bar)) * iL[k] - 1
-        eps.append(e)
-        geps.append(sp.Matrix([e]).jacobian(Y).T)
-        heps.append(sp.hessian(e, Y))
-    # eq:getBendAngles (n1 ~ a x b, m1 ~ d x c about q), eq:getBendAngles2 (n2 ~ a x c, m2 ~ d x b about p)
-    psi = [_angle_through(Y, q, a.cross(b), d.cross(c)), _angle_through(Y, p, a.cross(c), d.cross(b))]
-    e_vec, p_vec = sp.Matrix(eps), sp.Matrix([v for v, _, _ in psi])
-    Hs_e, Hb_p = Hs * e_vec, Hb * p_vec
-    energy = ws / 2 * (e_vec.T * Hs_e)[0] + wb / 2 * (p_vec.T * Hb_p)[0]
-    grad = sp.zeros(12, 1)
-    hess = sp.zeros(12, 12)
-    for i in range(4):
-        grad += ws * Hs_e[i] * geps[i]
-        hess += ws * Hs_e[i] * heps[i]
-        for j in range(4):
-            hess += ws * Hs[i, j] * geps[i] * geps[j].T
-    for i in range(2):
-        grad += wb * Hb_p[i] * psi[i][1]
-        hess += wb * Hb_p[i] * psi[i][2]
-        for j in range(2):
-            hess += wb * Hb[i, j] * psi[i][1] * psi[j][1].T
-    strain_energy = ws / 2 * (e_vec.T * Hs_e)[0]
-    return Y, P, [energy, strain_energy] + list(grad) + upper(hess), {"eps": eps, "psi": list(p_vec)}
+    corner = [sp.Matrix(Y[3 * k:3 * k + 3]) for k in range(4)]
+    iL = sp.symbols("iL0:4")
+
+    def vectors(pairs):
+        return sp.Matrix([x for t, h in pairs for x in corner[h] - corner[t]])
+
+    V, iL_b, eps, g_bar, h_bar = bar_jet()
+    m, J, bar_hessians, angle_hessians = [], [], [], []
+    for k, pair in enumerate(BARS):
+        v = vectors([pair])
+        sub = {**dict(zip(V, v)), iL_b: iL[k]}
+        m.append(eps.xreplace(sub))
+        J.append(v.jacobian(Y).T * sp.Matrix([g.xreplace(sub) for g in g_bar]))
+        bar_hessians += upper(h_bar.xreplace(sub))
+    W, theta, g_w, h_w = dihedral_jet()
+    for pairs in DIHEDRALS:
+        w = vectors(pairs)
+        sub = dict(zip(W, w))
+        Q = w.jacobian(Y)
+        m.append(theta.xreplace(sub))
+        J.append(Q.T * sp.Matrix([g.xreplace(sub) for g in g_w]))
+        angle_hessians += upper(Q.T * h_w.xreplace(sub) * Q)
+    return Y, iL, m + [x for row in J for x in row] + bar_hessians + angle_hessians
 
 
 @lru_cache(maxsize=1)
@@ -139,4 +180,4 @@ def hinge_expressions():
     return Y, (), [angle] + list(grad) + upper(hess)
 
 
-__all__ = ["PANEL_PARAMS", "angle_jet", "hinge_expressions", "panel_expressions", "upper"]
+__all__ = ["BARS", "DIHEDRALS", "angle_jet", "bar_jet", "dihedral_jet", "hinge_expressions", "panel_expressions", "upper"]

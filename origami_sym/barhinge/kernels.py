@@ -13,8 +13,6 @@ normal is nonzero and every angle lies in the open interval (-pi, pi) (see
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
 from origami_sym.errors import BarHingeError
@@ -69,88 +67,23 @@ def panel_corners_check(Y):
     return psi
 
 
-_IU12 = np.triu_indices(12)
-_IU12_FLAT = _IU12[0] * 12 + _IU12[1]
-
-
-@lru_cache(maxsize=1)
-def _bar_targets():
-    """Per bar (tail, head) of the generated module's BARS: where the upper 6 of its bar-vector Hessian B land in the
-    corner Hessian's upper 78 (d2 eps = [[B, -B], [-B, B]] on the corner pair), and the sign."""
-    slot = {ij: k for k, ij in enumerate(zip(*(x.tolist() for x in _IU12)))}
-    iu3 = {ij: k for k, ij in enumerate(zip(*(x.tolist() for x in np.triu_indices(3))))}
-    out = []
-    for tail, head in module().BARS:
-        dst, src, sign = [], [], []
-        for P, R, sg in ((tail, tail, 1.0), (head, head, 1.0), (tail, head, -1.0)):
-            for x in range(3):
-                for y in range(3):
-                    i, j = 3 * P + x, 3 * R + y
-                    if i > j or (P == R and x > y):
-                        continue
-                    dst.append(slot[(i, j)])
-                    src.append(iu3[(min(x, y), max(x, y))])
-                    sign.append(sg)
-        out.append((np.array(dst), np.array(src), np.array(sign)))
-    return out
-
-
-
-def _weighted(m, ws, wb, Hs, Hb):
-    """W m (n, 6) = (ws Hs eps, wb Hb psi), the panel energy and its stretching part."""
-    n = len(m)
-    ws, wb = np.broadcast_to(ws, (n,)), np.broadcast_to(wb, (n,))
-    s = ws[:, None] * (m[:, :4] @ Hs)
-    t = wb[:, None] * (np.einsum("nij,nj->ni", Hb, m[:, 4:]) if Hb.ndim == 3 else m[:, 4:] @ Hb)
-    Es = 0.5 * np.einsum("ni,ni->n", m[:, :4], s)
-    return np.concatenate([s, t], 1), Es + 0.5 * np.einsum("ni,ni->n", m[:, 4:], t), Es
-
-
-def _measures(Y, inv_lengths, hessians):
-    """Generated measures and derivatives of n panels, as C-contiguous (n, ...) arrays (the
-    kernels compute component by component; one transposing copy here keeps the batched
-    products below on contiguous rows)."""
-    mod = module()
-    n = len(Y)
-    iL = tuple(inv_lengths[:, k] for k in range(4))
-    out = mod.panel(Y.reshape(n, 12), iL) if hessians else mod.panel_grad(Y.reshape(n, 12), iL)
-    out = [np.ascontiguousarray(a) for a in out]
-    return [out[0], out[1].reshape(n, 6, 12)] + out[2:]
-
-
 def panel(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
     """Energy (n,), stretching part (n,), gradient (n, 12), Hessian upper triangle (n, 78) of n panels.
 
     Y (n, 4, 3) corners y00, y10, y01, y11; inv_lengths (n, 4) 1 / reference lengths of the bars
     a, b (edges) and p, q (diagonals) of eq:PanelStrain; ws, wb scalars or (n,) (area times
-    l^alpha_s, l^alpha_b); Hs (4, 4) symmetric; Hb (2, 2) or (n, 2, 2) symmetric.
-
-    The energy is a quadratic form in the six generated measures m (kernels_symbolic), so
-    grad = J^T W m and Hess = J^T W J + sum_k (W m)_k d2m_k with W = diag(ws Hs, wb Hb): the
-    dense Gauss-Newton part is one batched matrix product, the rest sums of generated rows."""
+    l^alpha_s, l^alpha_b); Hs (4, 4) symmetric; Hb (2, 2) or (n, 2, 2) symmetric."""
     Y = np.asarray(Y, dtype=float)
     if check:
         panel_corners_check(Y)
-    inv_lengths, ws, wb, Hs, Hb = _params(inv_lengths, ws, wb, Hs, Hb)
-    m, J, h_bar, h_psi = _measures(Y, inv_lengths, True)
-    n = len(m)
-    Wm, E, Es = _weighted(m, ws, wb, Hs, Hb)
-    grad = np.einsum("nk,nki->ni", Wm, J)
-    # Gauss-Newton part J^T W J: (J^T W) by 2-D products with the constant Hessians, then one
-    # batched (12 x 6) (6 x 12) product per panel
-    Jt = J.transpose(0, 2, 1)
-    JtW = np.empty((n, 12, 6))
-    JtW[..., :4] = np.matmul(Jt[..., :4], Hs) * np.broadcast_to(ws, (n,))[:, None, None]
-    JtW[..., 4:] = np.matmul(Jt[..., 4:], Hb) * np.broadcast_to(wb, (n,))[:, None, None]
-    hess = np.matmul(JtW, J).reshape(n, 144)[:, _IU12_FLAT]
-    hess += np.matmul(Wm[:, None, 4:], h_psi.reshape(n, 2, 78))[:, 0]
-    for k, (dst, src, sign) in enumerate(_bar_targets()):
-        hess[:, dst] += Wm[:, k, None] * sign * h_bar[:, 6 * k + src]
-    return E, Es, grad, hess
+    return module().panel(Y.reshape(len(Y), 12), _params(inv_lengths, ws, wb, Hs, Hb))
 
 
 def _params(inv_lengths, ws, wb, Hs, Hb):
-    return np.asarray(inv_lengths, dtype=float), ws, wb, np.asarray(Hs, dtype=float), np.asarray(Hb, dtype=float)
+    Hs, Hb = np.asarray(Hs, dtype=float), np.asarray(Hb, dtype=float)
+    iu4 = np.triu_indices(4)
+    params = [inv_lengths[:, k] for k in range(4)] + [ws, wb] + [Hs[i, j] for i, j in zip(*iu4)]
+    return params + [Hb[..., 0, 0], Hb[..., 0, 1], Hb[..., 1, 1]]
 
 
 def panel_grad(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
@@ -158,10 +91,7 @@ def panel_grad(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
     Y = np.asarray(Y, dtype=float)
     if check:
         panel_corners_check(Y)
-    inv_lengths, ws, wb, Hs, Hb = _params(inv_lengths, ws, wb, Hs, Hb)
-    m, J = _measures(Y, inv_lengths, False)
-    Wm, E, Es = _weighted(m, ws, wb, Hs, Hb)
-    return E, Es, np.einsum("nk,nki->ni", Wm, J)
+    return module().panel_grad(Y.reshape(len(Y), 12), _params(inv_lengths, ws, wb, Hs, Hb))
 
 
 def hinge_check(Y):

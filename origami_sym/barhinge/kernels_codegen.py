@@ -57,21 +57,27 @@ def _kernel_lines(name, inputs, params, outputs, doc):
 
 
 RUNTIME = r'''
-_CHUNK = 2048  # elements per kernel call: the ~1000 temporaries of a chunk stay in the caches
+_CHUNK = 2048  # elements per kernel call: the temporaries of a chunk stay in the caches
 _F64 = (_np.sqrt, _np.arctan2)
 
 
 def _run64(kernel, nout, Y, P):
-    """float64 path: Y (n, k) coordinates, P a tuple of scalars or (n,) arrays -> (n, nout)."""
+    """float64 path: Y (n, k) coordinates, P a tuple of scalars or (n,) arrays -> (n, nout).
+
+    The kernel lines work component by component on a chunk (rows of a (nout, chunk) buffer);
+    each chunk is transposed into the element-by-element output while it is still in cache."""
     Y = _np.asarray(Y, dtype=float)
     n = Y.shape[0]
-    out = _np.empty((nout, n))
+    out = _np.empty((n, nout))
+    buf = _np.empty((nout, min(n, _CHUNK)))
     P = tuple(_np.broadcast_to(_np.asarray(p, dtype=float), (n,)) for p in P)
     cols = _np.ascontiguousarray(Y.T)
     for i in range(0, n, _CHUNK):
         sl = slice(i, min(n, i + _CHUNK))
-        kernel(tuple(cols[:, sl]), tuple(p[sl] for p in P), _F64, out[:, sl])
-    return out.T
+        b = buf[:, :sl.stop - sl.start]
+        kernel(tuple(cols[:, sl]), tuple(p[sl] for p in P), _F64, b)
+        out[sl] = b.T
+    return out
 
 
 def _run_mp(kernel, nout, Y, P, dps):
@@ -90,24 +96,23 @@ def _run_mp(kernel, nout, Y, P, dps):
     return _np.array(rows, dtype=object)
 
 
-def panel(Y, iL):
-    """Panel measures m (n, 6) = (eps_1..4, psi_1, psi_2), corner Jacobian J (n, 72, row by row),
-    bar Hessians (n, 24: 4 x upper 6 in the bar vectors), angle Hessians (n, 156: 2 x upper 78 in
-    the corners) for corners Y (n, 12) = y00, y10, y01, y11 and inverse bar lengths iL (4 arrays)."""
-    out = _run64(_k_panel, 258, Y, tuple(iL))
-    return out[:, 0:6], out[:, 6:78], out[:, 78:102], out[:, 102:]
+def panel(Y, params):
+    """Panel energy (n,), its stretching part (n,), gradient (n, 12), Hessian upper triangle (n, 78) for corners Y (n, 12) =
+    y00, y10, y01, y11 and PANEL_PARAMS (scalars or (n,) arrays)."""
+    out = _run64(_k_panel, 92, Y, tuple(params))
+    return out[:, 0], out[:, 1], out[:, 2:14], out[:, 14:]
 
 
-def panel_mp(Y, iL, dps=50):
+def panel_mp(Y, params, dps=50):
     """mpmath twin of panel (object arrays of mpf)."""
-    out = _run_mp(_k_panel, 258, Y, tuple(iL), dps)
-    return out[:, 0:6], out[:, 6:78], out[:, 78:102], out[:, 102:]
+    out = _run_mp(_k_panel, 92, Y, tuple(params), dps)
+    return out[:, 0], out[:, 1], out[:, 2:14], out[:, 14:]
 
 
-def panel_grad(Y, iL):
-    """Panel measures m (n, 6) and corner Jacobian J (n, 72) (no second derivatives)."""
-    out = _run64(_k_panel_grad, 78, Y, tuple(iL))
-    return out[:, 0:6], out[:, 6:78]
+def panel_grad(Y, params):
+    """Panel energy (n,), its stretching part (n,), gradient (n, 12) (no Hessian)."""
+    out = _run64(_k_panel_grad, 14, Y, tuple(params))
+    return out[:, 0], out[:, 1], out[:, 2:14]
 
 
 def hinge_grad(Y):
@@ -130,7 +135,7 @@ def hinge_mp(Y, dps=50):
 
 
 def generate_source() -> str:
-    from origami_sym.barhinge.kernels_symbolic import BARS, DIHEDRALS, hinge_expressions, panel_expressions
+    from origami_sym.barhinge.kernels_symbolic import PANEL_PARAMS, hinge_expressions, panel_expressions
 
     Yp, Pp, outp = panel_expressions()
     Yh, _, outh = hinge_expressions()
@@ -144,12 +149,12 @@ def generate_source() -> str:
         "# kernels: panel hinge",
         '"""Bar-and-hinge element jets (Sec. 2.2), derived in origami_sym.barhinge.kernels_symbolic.',
         "",
-        "panel(Y, iL): the six measures of a panel (the strains of eq:PanelStrain, the angles of",
-        "eq:getBendAngles / eq:getBendAngles2) with their corner Jacobian and second derivatives;",
+        "panel(Y, params): energy, gradient, Hessian of one panel (eq:PanelStrain, eq:getBendAngles,",
+        "eq:getBendAngles2 with quadratic densities), by the chain rule over its six measures;",
         "hinge(Y): the crease angle of eq:getBetas / eq:getGammas with its gradient and Hessian.",
         "Vectorized over elements (rows of Y); the _mp twins run the same lines on mpmath numbers.",
-        "The panel energy's derivatives are composed from the measures by the chain rule in",
-        "origami_sym.barhinge.kernels, which also refuses degenerate panels and angles at +-pi.",
+        "No input validation here: use origami_sym.barhinge.kernels, which refuses degenerate",
+        "panels and angles at +-pi.",
         "Imports NumPy only (mpmath inside the _mp functions).",
         '"""',
         "",
@@ -158,20 +163,17 @@ def generate_source() -> str:
         f"GENERATOR_VERSION = {GENERATOR_VERSION!r}",
         f"SYMPY_VERSION = {sp.__version__!r}",
         f"INPUT_HASH = {input_hash()!r}",
-        "# corners 0..3 = y00, y10, y01, y11: the bars a, b, p, q of eq:PanelStrain and the (e, a, d)",
-        "# edge vectors of psi_1, psi_2 as (tail, head) corner pairs",
-        f"BARS = {BARS!r}",
-        f"DIHEDRALS = {DIHEDRALS!r}",
+        f"PANEL_PARAMS = {tuple(PANEL_PARAMS)!r}",
         "",
         "",
     ]
-    L += _kernel_lines("_k_panel", Yp, Pp, outp, "panel: O[0:6] measures, O[6:78] Jacobian, O[78:102] bar "
-                       "Hessians, O[102:258] angle Hessians")
+    L += _kernel_lines("_k_panel", Yp, Pp, outp,
+                       "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient, O[14:92] Hessian upper")
     L += ["", ""]
     L += _kernel_lines("_k_hinge", Yh, (), outh, "hinge: O[0] angle, O[1:16] gradient, O[16:136] Hessian upper")
     L += ["", ""]
     # first-order kernels (own CSE): for line searches and gradient-only methods (L-BFGS)
-    L += _kernel_lines("_k_panel_grad", Yp, Pp, outp[:78], "panel: O[0:6] measures, O[6:78] Jacobian")
+    L += _kernel_lines("_k_panel_grad", Yp, Pp, outp[:14], "panel: O[0] energy, O[1] its stretching part, O[2:14] gradient")
     L += ["", ""]
     L += _kernel_lines("_k_hinge_grad", Yh, (), outh[:16], "hinge: O[0] angle, O[1:16] gradient")
     L += ["", ""]

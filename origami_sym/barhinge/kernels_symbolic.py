@@ -48,6 +48,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+
 def _vec(symbols, k):
     return sp.Matrix(symbols[3 * k:3 * k + 3])
 
@@ -136,39 +137,56 @@ BARS = ((0, 1), (0, 2), (0, 3), (1, 2))
 DIHEDRALS = (((1, 2), (0, 1), (2, 3)), ((0, 3), (0, 1), (2, 3)))
 
 
+#: parameters of the panel kernel: inverse bar lengths, weights, Hs and Hb upper triangles
+PANEL_PARAMS = ("iL0", "iL1", "iL2", "iL3", "ws", "wb") + tuple(f"Hs{k}" for k in range(10)) + ("Hb0", "Hb1", "Hb2")
+
+
 @lru_cache(maxsize=1)
-def panel_expressions():
-    """Inputs (12 corner coordinates, 4 inverse bar lengths iL0:4) and outputs: the measures
-    m = (eps_1..4, psi_1, psi_2) (6), their corner Jacobian J (6 x 12, row by row), the bar
-    Hessians in the bar vectors (4 x 6, upper) and the angle Hessians in the corners (2 x 78, upper).
+def panel_measures():
+    """The six measures m = (eps_1..4, psi_1, psi_2) of a panel in its 12 corner coordinates Y,
+    with their corner Jacobian J (6 x 12) and second derivatives d2m (6 matrices 12 x 12).
 
     The edge vectors are differences of corners, v = Q Y with a constant Q, so the corner
-    derivatives are Q^T (jet in v) and Q^T (Hessian in v) Q: the jets are derived once in the
-    edge vectors and mapped (CSE keeps each jet entry as one intermediate)."""
+    derivatives are Q^T (gradient in v) and Q^T (Hessian in v) Q: the jets are derived once in
+    the edge vectors (bar_jet, dihedral_jet) and mapped."""
     Y = sp.symbols("y0:12")
     corner = [sp.Matrix(Y[3 * k:3 * k + 3]) for k in range(4)]
     iL = sp.symbols("iL0:4")
-
-    def vectors(pairs):
-        return sp.Matrix([x for t, h in pairs for x in corner[h] - corner[t]])
-
     V, iL_b, eps, g_bar, h_bar = bar_jet()
-    m, J, bar_hessians, angle_hessians = [], [], [], []
-    for k, pair in enumerate(BARS):
-        v = vectors([pair])
-        sub = {**dict(zip(V, v)), iL_b: iL[k]}
-        m.append(eps.xreplace(sub))
-        J.append(v.jacobian(Y).T * sp.Matrix([g.xreplace(sub) for g in g_bar]))
-        bar_hessians += upper(h_bar.xreplace(sub))
     W, theta, g_w, h_w = dihedral_jet()
-    for pairs in DIHEDRALS:
-        w = vectors(pairs)
-        sub = dict(zip(W, w))
-        Q = w.jacobian(Y)
-        m.append(theta.xreplace(sub))
-        J.append(Q.T * sp.Matrix([g.xreplace(sub) for g in g_w]))
-        angle_hessians += upper(Q.T * h_w.xreplace(sub) * Q)
-    return Y, iL, m + [x for row in J for x in row] + bar_hessians + angle_hessians
+    m, J, d2m = [], [], []
+    jets = [(pairs, dict(zip(V, (x for t, h in pairs for x in corner[h] - corner[t]))) | {iL_b: iL[k]}, eps, g_bar, h_bar)
+            for k, pairs in enumerate([(bar,) for bar in BARS])]
+    jets += [(pairs, dict(zip(W, (x for t, h in pairs for x in corner[h] - corner[t]))), theta, g_w, h_w)
+             for pairs in DIHEDRALS]
+    for pairs, sub, value, g, h in jets:
+        Q = sp.Matrix([x for t, hd in pairs for x in corner[hd] - corner[t]]).jacobian(Y)
+        m.append(value.xreplace(sub))
+        J.append(Q.T * sp.Matrix([x.xreplace(sub) for x in g]))
+        d2m.append(Q.T * h.xreplace(sub) * Q)
+    return Y, iL, m, J, d2m
+
+
+@lru_cache(maxsize=1)
+def panel_expressions():
+    """Inputs (12 corner coordinates, PANEL_PARAMS) and outputs (energy, its stretching part,
+    gradient 12, Hessian upper 78) of E = ws/2 eps.Hs eps + wb/2 psi.Hb psi, by the chain rule
+    over the measures: grad = J^T W m, Hess = J^T W J + sum_k (W m)_k d2m_k, W = diag(ws Hs, wb Hb)."""
+    Y, iL, m, J, d2m = panel_measures()
+    P = sp.symbols(" ".join(PANEL_PARAMS))
+    assert P[:4] == iL
+    ws, wb = P[4], P[5]
+    W = sp.diag(ws * _symmetric(P[6:16], 4), wb * _symmetric(P[16:19], 2))
+    mv = sp.Matrix(m)
+    Wm = W * mv
+    Jm = sp.Matrix.hstack(*J)  # 12 x 6
+    grad = Jm * Wm
+    hess = Jm * W * Jm.T
+    for k in range(6):
+        hess += Wm[k] * d2m[k]
+    strain_energy = (mv[:4, 0].T * Wm[:4, 0])[0] / 2
+    energy = strain_energy + (mv[4:, 0].T * Wm[4:, 0])[0] / 2
+    return Y, P, [energy, strain_energy] + list(grad) + upper(hess)
 
 
 @lru_cache(maxsize=1)
@@ -180,4 +198,5 @@ def hinge_expressions():
     return Y, (), [angle] + list(grad) + upper(hess)
 
 
-__all__ = ["BARS", "DIHEDRALS", "angle_jet", "bar_jet", "dihedral_jet", "hinge_expressions", "panel_expressions", "upper"]
+__all__ = ["BARS", "DIHEDRALS", "PANEL_PARAMS", "angle_jet", "bar_jet", "dihedral_jet", "hinge_expressions", "panel_expressions",
+           "panel_measures", "upper"]

@@ -104,12 +104,13 @@ def hinge_check(Y):
     return angle
 
 
-def hinge(Y, check=True):
-    """Angle (n,), gradient (n, 15), Hessian upper triangle (n, 120) of n hinges Y (n, 5, 3)."""
+def hinge(Y, check=True, c1=1.0, c2=0.0):
+    """Angle (n,), c1 gradient (n, 15), upper triangle (n, 120) of c1 Hessian + c2 gradient
+    gradient^T of n hinges Y (n, 5, 3); c1, c2 scalars or (n,) (default: the angle's own jet)."""
     Y = np.asarray(Y, dtype=float)
     if check:
         hinge_check(Y)
-    return module().hinge(Y.reshape(len(Y), 15))
+    return module().hinge(Y.reshape(len(Y), 15), c1, c2)
 
 
 def hinge_grad(Y, check=True):

@@ -198,5 +198,20 @@ def hinge_expressions():
     return Y, (), [angle] + list(grad) + upper(hess)
 
 
-__all__ = ["BARS", "DIHEDRALS", "PANEL_PARAMS", "angle_jet", "bar_jet", "dihedral_jet", "hinge_expressions", "panel_expressions",
-           "panel_measures", "upper"]
+@lru_cache(maxsize=1)
+def hinge_fold_expressions():
+    """The hinge jet weighted for the fold density: inputs (15 coordinates, parameters c1, c2),
+    outputs (angle, c1 gradient (15), c1 Hessian + c2 gradient gradient^T (upper 120)). With
+    c1 = w (Hf z)_k and c2 = w Hf_kk these are the gradient and the diagonal-in-k Hessian terms of
+    the fold energy w/2 z.Hf z (z the angles minus the reference angles); c1 = 1, c2 = 0 give the
+    plain angle jet. The mixed beta-gamma terms w Hf_12 (grad beta grad gamma^T + transpose) are
+    added at assembly."""
+    Y, _, out = hinge_expressions()
+    c1, c2 = sp.symbols("c1 c2")
+    grad = out[1:16]
+    iu = [(i, j) for i in range(15) for j in range(i, 15)]
+    return Y, (c1, c2), [out[0]] + [c1 * g for g in grad] + [c1 * h + c2 * grad[i] * grad[j] for h, (i, j) in zip(out[16:], iu)]
+
+
+__all__ = ["BARS", "DIHEDRALS", "PANEL_PARAMS", "angle_jet", "bar_jet", "dihedral_jet", "hinge_expressions",
+           "hinge_fold_expressions", "panel_expressions", "panel_measures", "upper"]

@@ -15,9 +15,12 @@ Fold boundary convention (``fold_convention``):
   row and column (beta at i = -1, gamma at j = -1 in the labels of Fig:oridom) are free hinges;
 * ``"each"``: every existing angle counts, a missing partner entering as 0.
 
-The sparsity pattern is built once: every (row, column) entry of every element Hessian that
-couples two free dofs is mapped to its slot in a CSR matrix over the free dofs (sorted unique
-keys), so an assembly is one ``np.bincount`` of the element values.
+The sparsity pattern is built once. Symmetric (upper) assembly: every upper-triangle entry
+(i <= j) of every element Hessian that couples two free dofs r = dof(i), c = dof(j) is mapped to
+the slot of the unordered pair (min(r, c), max(r, c)) in the global upper triangle, so an
+assembly sums only the element upper triangles (one ``np.bincount`` per element kind over
+precomputed slots, no gather), and the full CSR matrix over the free dofs is one gather of the
+upper sums through a precomputed map (each off-diagonal sum lands in its two mirror slots).
 """
 
 from __future__ import annotations
@@ -32,16 +35,10 @@ from origami_sym.errors import BarHingeError
 CONVENTIONS = ("both", "each")
 
 
-def _upper_pairs(k, mirror=True):
-    """(I, J, column) index lists of the upper triangle (row by row) of a k x k Hessian, with the
-    strictly upper entries repeated as (J, I) when ``mirror``."""
-    iu = np.triu_indices(k)
-    col = np.arange(len(iu[0]))
-    if not mirror:
-        return iu[0], iu[1], col
-    off = iu[0] != iu[1]
-    return (np.concatenate([iu[0], iu[1][off]]), np.concatenate([iu[1], iu[0][off]]),
-            np.concatenate([col, col[off]]))
+def _upper_pairs(k):
+    """(I, J) index lists of the upper triangle (row by row) of a k x k Hessian: the column
+    order of the generated kernels' Hessian outputs."""
+    return np.triu_indices(k)
 
 
 def _dofs(vertices):
@@ -121,36 +118,41 @@ class System:
         self._fmap = fmap
         cross = (self.fold_beta >= 0) & (self.fold_gamma >= 0)
         self._cross = np.flatnonzero(cross) if self.Hf[0, 1] != 0 else np.zeros(0, dtype=np.int64)
-        blocks = []
         pd, hd = _dofs(self.panel_vertices), _dofs(self.hinge_vertices)
-        I, J, _ = _upper_pairs(12)
-        blocks.append((pd[:, I], pd[:, J]))
-        I, J, _ = _upper_pairs(15)
-        blocks.append((hd[:, I], hd[:, J]))
+        nf = self.n_free
+        # element upper-triangle entries -> global (row, col) with row <= col over free dofs;
+        # -1 marks an entry that touches a clamped dof
+        blocks = [(pd[:, _upper_pairs(12)[0]], pd[:, _upper_pairs(12)[1]]),
+                  (hd[:, _upper_pairs(15)[0]], hd[:, _upper_pairs(15)[1]])]
         if len(self._cross):
             b, g = hd[self.fold_beta[self._cross]], hd[self.fold_gamma[self._cross]]
-            I, J = np.meshgrid(np.arange(15), np.arange(15), indexing="ij")
-            I, J = I.ravel(), J.ravel()
-            blocks.append((np.concatenate([b[:, I], g[:, J]], 1), np.concatenate([g[:, J], b[:, I]], 1)))
-        # source of every kept entry in the concatenated element values [panel upper (n, 78),
-        # hinge upper (n, 120), cross blocks (n, 450)], so that an assembly is one gather + bincount
-        cols = [_upper_pairs(12)[2], _upper_pairs(15)[2], np.arange(450)]
-        widths = [78, 120, 450]
-        keys, src, offset = [], [], 0
-        nf = self.n_free
-        for (R, C), col, w in zip(blocks, cols, widths):
-            fr, fc = fmap[R.ravel()], fmap[C.ravel()]
-            keep = (fr >= 0) & (fc >= 0)
-            keys.append(fr[keep] * nf + fc[keep])
-            n_el = R.shape[0]
-            src.append((offset + np.arange(n_el)[:, None] * w + col[None, :]).ravel()[keep])
-            offset += n_el * w
-        uniq, inverse = np.unique(np.concatenate(keys), return_inverse=True)
-        self._src = np.concatenate(src)
-        self._slot = inverse
-        self._indices = (uniq % nf).astype(np.int32)
-        self._indptr = np.searchsorted(uniq, np.arange(nf + 1) * nf).astype(np.int64)
-        self.nnz = len(uniq)
+            blocks.append((np.repeat(b, 15, axis=1), np.tile(g, (1, 15))))
+        keys = []
+        for R, C in blocks:
+            fr, fc = fmap[R], fmap[C]
+            key = np.minimum(fr, fc) * nf + np.maximum(fr, fc)
+            keys.append(np.where((fr >= 0) & (fc >= 0), key, -1))
+        if len(self._cross):
+            # the cross block C enters as C + C^T: an entry on a global diagonal counts twice
+            R, C = blocks[2]
+            self._cross_factor = np.where(R == C, 2.0, 1.0)
+        upper_keys = np.unique(np.concatenate([k.ravel() for k in keys]))
+        upper_keys = upper_keys[upper_keys >= 0]
+        n_upper = len(upper_keys)
+        # slot of each element entry in the upper sums; clamped entries go to slot n_upper (dropped)
+        self._slots = [np.where(k >= 0, np.searchsorted(upper_keys, k), n_upper).ravel() for k in keys]
+        self._n_upper = n_upper
+        # full CSR pattern: the upper keys and their mirrors, sorted; each full slot reads its upper sum
+        r, c = upper_keys // nf, upper_keys % nf
+        off = r != c
+        full_r = np.concatenate([r, c[off]])
+        full_c = np.concatenate([c, r[off]])
+        source = np.concatenate([np.arange(n_upper), np.flatnonzero(off)])
+        order = np.lexsort((full_c, full_r))
+        self._full_from_upper = source[order]
+        self._indices = full_c[order].astype(np.int32)
+        self._indptr = np.searchsorted(full_r[order], np.arange(nf + 1)).astype(np.int32)
+        self.nnz = len(order)
         self._gdofs = (pd, hd)
 
     # -- evaluation ----------------------------------------------------------------------------
@@ -201,7 +203,8 @@ class System:
         the free dofs, and the per-dof sum of |element gradient| (the round-off scale of the gradient)."""
         y = np.asarray(y, dtype=float)
         E, Es, gp, hp = kernels.panel(self._panel_args(y), self.inv_lengths, self.ws, self.wb, self.Hs, self.Hb)
-        angle, ga, ha = kernels.hinge(y.reshape(-1, 3)[self.hinge_vertices])
+        Yh = y.reshape(-1, 3)[self.hinge_vertices]
+        angle = kernels.hinge_check(Yh)
         zb, zg, hb, hg, E_fold = self._fold_coefficients(angle)
         nh = len(angle)
         c1 = np.zeros(nh)  # gradient coefficient w (Hf z)_k of each hinge
@@ -210,20 +213,23 @@ class System:
             m = ids >= 0
             c1[ids[m]] += self.fold_weight[m] * h[m]
             c2[ids[m]] += self.fold_weight[m] * self.Hf[k, k]
-        gh = c1[:, None] * ga
-        iu = np.triu_indices(15)
-        hh = c1[:, None] * ha + c2[:, None] * (ga[:, iu[0]] * ga[:, iu[1]])
+        # the generated hinge kernel applies the weights while the chunk is in cache
+        _, gh, hh = kernels.hinge(Yh, check=False, c1=c1, c2=c2)
         pd, hd = self._gdofs
         n = 3 * self.n_vertices
         grad = np.bincount(pd.ravel(), gp.ravel(), n) + np.bincount(hd.ravel(), gh.ravel(), n)
         scale = np.bincount(pd.ravel(), np.abs(gp).ravel(), n) + np.bincount(hd.ravel(), np.abs(gh).ravel(), n)
-        values = [hp.ravel(), hh.ravel()]
+        n_slots = self._n_upper + 1
+        upper_sum = np.bincount(self._slots[0], hp.ravel(), n_slots) + np.bincount(self._slots[1], hh.ravel(), n_slots)
         if len(self._cross):
             v = self._cross
             w = self.fold_weight[v] * self.Hf[0, 1]
-            blk = w[:, None, None] * ga[self.fold_beta[v]][:, :, None] * ga[self.fold_gamma[v]][:, None, :]
-            values.append(np.concatenate([blk.reshape(len(v), -1)] * 2, 1).ravel())
-        data = np.bincount(self._slot, np.concatenate(values)[self._src], self.nnz)
+            # gh = c1 grad(angle): the cross block needs the unweighted gradients
+            _, ga = kernels.hinge_grad(Yh[np.concatenate([self.fold_beta[v], self.fold_gamma[v]])], check=False)
+            gb, gg = ga[:len(v)], ga[len(v):]
+            blk = w[:, None, None] * gb[:, :, None] * gg[:, None, :]
+            upper_sum += np.bincount(self._slots[2], (blk.reshape(len(v), -1) * self._cross_factor).ravel(), n_slots)
+        data = upper_sum[self._full_from_upper]
         H = sps.csr_matrix((data, self._indices, self._indptr), shape=(self.n_free, self.n_free))
         E_bend = float(np.sum(E) - np.sum(Es))
         return (float(np.sum(Es)), E_bend, E_fold), grad, H, scale

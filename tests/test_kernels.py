@@ -235,3 +235,119 @@ def test_first_order_kernels_agree_with_the_second_order_ones(setup):
     E1, g1 = system.gradient(y)
     assert abs(E1 - sum(E)) <= 1e-13 * abs(E1)
     assert np.max(np.abs(g1 - g)) <= 1e-13 * np.max(scale)
+
+
+def _mp_total_energy(pattern, model, y, fold_convention):
+    """eq:TotalBarHingeEnergy at mpmath precision, written out from the paper's formulas (not the
+    generated kernels): strains eq:PanelStrain, bending angles eq:getBendAngles /
+    eq:getBendAngles2 and fold angles eq:getBetas / eq:getGammas in the stable atan2 form, the
+    quadratic densities with weights A l^alpha."""
+    x = pattern.reference()
+    n1, n2 = pattern.shape
+    ell = mpmath.mpf(pattern.ell)
+
+    def sub(u, v):
+        return [u[k] - v[k] for k in range(3)]
+
+    def dot(u, v):
+        return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+    def cross(u, v):
+        return [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+
+    def angle(d, n, m):
+        return mpmath.atan2(dot(d, cross(n, m)) / mpmath.sqrt(dot(d, d)), dot(n, m))
+
+    def quad(H, z):
+        return sum(mpmath.mpf(float(H[i][j])) * z[i] * z[j] for i in range(len(z)) for j in range(len(z))) / 2
+
+    def fold_angles(Y):
+        beta, gamma = {}, {}
+        for i in range(n1 - 1):
+            for j in range(1, n2 - 1):
+                o, e, p, q, s = Y[i][j], Y[i + 1][j], Y[i][j + 1], Y[i][j - 1], Y[i + 1][j - 1]
+                beta[i, j] = angle(sub(e, o), cross(sub(e, o), sub(p, o)), cross(sub(s, q), sub(o, q)))
+        for i in range(1, n1 - 1):
+            for j in range(n2 - 1):
+                o, e, p, q, s = Y[i][j], Y[i][j + 1], Y[i + 1][j], Y[i - 1][j], Y[i - 1][j + 1]
+                gamma[i, j] = angle(sub(e, o), cross(sub(e, o), sub(p, o)), cross(sub(s, q), sub(o, q)))
+        return beta, gamma
+
+    X = [[[mpmath.mpf(float(v)) for v in x[i, j]] for j in range(n2)] for i in range(n1)]
+    Y = [[[y[3 * (i * n2 + j) + k] for k in range(3)] for j in range(n2)] for i in range(n1)]
+    areas, variants = pattern.panel_areas(), pattern.panel_variants()
+    Hs, Hf = model.phi_str.H.tolist(), model.phi_fold.H.tolist()
+    E = mpmath.mpf(0)
+    for i in range(n1 - 1):
+        for j in range(n2 - 1):
+            A = mpmath.mpf(float(areas[i, j]))
+            y00, y10, y01, y11 = Y[i][j], Y[i + 1][j], Y[i][j + 1], Y[i + 1][j + 1]
+            x00, x10, x01, x11 = X[i][j], X[i + 1][j], X[i][j + 1], X[i + 1][j + 1]
+            eps = []
+            for (ya, yb), (xa, xb) in (((y00, y10), (x00, x10)), ((y00, y01), (x00, x01)),
+                                       ((y00, y11), (x00, x11)), ((y10, y01), (x10, x01))):
+                L = mpmath.sqrt(dot(sub(xb, xa), sub(xb, xa)))
+                eps.append((mpmath.sqrt(dot(sub(yb, ya), sub(yb, ya))) - L) / L)
+            a, b, c, d = sub(y10, y00), sub(y01, y00), sub(y11, y10), sub(y11, y01)
+            psi = [angle(sub(y01, y10), cross(a, b), cross(d, c)), angle(sub(y11, y00), cross(a, c), cross(d, b))]
+            E += A * ell ** model.alpha_s * quad(Hs, eps)
+            E += A * ell ** model.alpha_b * quad(model.phi_bend.H[variants[i, j]].tolist(), psi)
+    beta, gamma = fold_angles(Y)
+    beta0, gamma0 = fold_angles(X)
+    lo = 1 if fold_convention == "both" else 0
+    for i in range(lo, n1 - 1):
+        for j in range(lo, n2 - 1):
+            z = [beta[i, j] - beta0[i, j] if (i, j) in beta else None, gamma[i, j] - gamma0[i, j] if (i, j) in gamma else None]
+            if z == [None, None]:
+                continue
+            z = [mpmath.mpf(0) if v is None else v for v in z]
+            E += mpmath.mpf(float(areas[i, j])) * ell ** model.alpha_f * quad(Hf, z)
+    return E
+
+
+@pytest.mark.parametrize("which", ["miura", "generic"])
+def test_assembly_equals_mp_finite_differences_of_the_paper_energy(which, paper_miura, generic):
+    """System.derivatives (chain-rule kernels, symmetric slot assembly, clamped dofs, the 'each'
+    fold convention with a coupling Hf_12 != 0) against central differences at 40 digits of the
+    total energy written out in mpmath from the paper's formulas, at a random state of a 3 x 3
+    vertex pattern (generic: u0.v0 != 0). Reference steps: 1e-12 (gradient), 1e-10 (Hessian)."""
+    from origami_sym.barhinge.energy import quadratic
+
+    design = {"miura": paper_miura, "generic": generic}[which]
+    pattern = pattern_for(design, ell=0.5, M=1, N=1)
+    model = BarHingeModel(alpha_s=-2.5, alpha_f=0.5, phi_str=quadratic(PANEL_HS),
+                          bending_hessians=np.stack([PANEL_HB, np.eye(2), 2 * np.eye(2), PANEL_HB]),
+                          phi_fold=quadratic(np.array([[1.0, 0.35], [0.35, 1.7]])))
+    rng = np.random.default_rng(11 if which == "miura" else 12)
+    y = mechanism_deformation(pattern, NumericMechanism(design).state(0.2)) + 0.02 * rng.normal(size=pattern.shape + (3,))
+    clamped = np.zeros(pattern.shape, bool)
+    clamped[0, 0] = True
+    system = System(pattern, model, clamped=clamped, fold_convention="each")
+    (Es, Eb, Ef), g, Hm, _ = system.derivatives(y)
+    with mpmath.workdps(DPS):
+        y0 = [mpmath.mpf(float(v)) for v in y.reshape(-1)]
+
+        def E(*steps):
+            yy = list(y0)
+            for k, h in steps:
+                yy[k] += h
+            return _mp_total_energy(pattern, model, yy, "each")
+
+        E0 = E()
+        assert abs(Es + Eb + Ef - float(E0)) <= 1e-13 * abs(float(E0))
+        hg, hh = mpmath.mpf("1e-12"), mpmath.mpf("1e-10")
+        fd_g = np.array([float((E((k, hg)) - E((k, -hg))) / (2 * hg)) for k in range(len(y0))])
+        free = system.free
+        fd_H = np.empty((len(free), len(free)))
+        for a, i in enumerate(free):
+            for b in range(a, len(free)):
+                j = free[b]
+                if i == j:
+                    v = (E((i, 2 * hh)) - 2 * E0 + E((i, -2 * hh))) / (4 * hh**2)
+                else:
+                    v = (E((i, hh), (j, hh)) - E((i, hh), (j, -hh)) - E((i, -hh), (j, hh)) + E((i, -hh), (j, -hh))) / (4 * hh**2)
+                fd_H[a, b] = fd_H[b, a] = float(v)
+    assert np.max(np.abs(g - fd_g)) <= 1e-11 * np.max(np.abs(fd_g))
+    H = Hm.toarray()
+    assert np.array_equal(H, H.T)
+    assert np.max(np.abs(H - fd_H)) <= 1e-10 * np.max(np.abs(fd_H))

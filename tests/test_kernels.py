@@ -351,3 +351,23 @@ def test_assembly_equals_mp_finite_differences_of_the_paper_energy(which, paper_
     H = Hm.toarray()
     assert np.array_equal(H, H.T)
     assert np.max(np.abs(H - fd_H)) <= 1e-10 * np.max(np.abs(fd_H))
+
+
+@pytest.mark.parametrize("kernel", ["panel", "panel_grad", "hinge", "hinge_grad"])
+def test_numba_element_loops_equal_the_numpy_kernels(kernel):
+    """The compiled element loops (_loop_*, numba) print the same CSE lines as the chunked NumPy
+    kernels (_k_*): equal outputs to round-off on random elements (numba is in the test extra)."""
+    mod = _mod()
+    assert mod.compiled(getattr(mod, f"_k_{kernel}")) is not None, "numba missing: pip install '.[fast]'"
+    rng = np.random.default_rng(21)
+    n = 3000  # more than one NumPy chunk
+    if kernel.startswith("panel"):
+        Y = np.stack([_random_panel(rng, True) for _ in range(n)])
+        args = (Y, [np.full(n, v) if k < 6 else v for k, v in enumerate(_panel_params(None))])
+    else:
+        Y = np.stack([_hinge_at(a, rng) for a in rng.uniform(-2.5, 2.5, n)])
+        args = (Y,) if kernel == "hinge_grad" else (Y, rng.uniform(0.5, 2, n), 0.3)
+    fn = getattr(mod, kernel)
+    for a, b in zip(fn(*args, backend="numpy"), fn(*args, backend="numba")):
+        assert a.shape == b.shape
+        assert np.max(np.abs(a - b)) <= 1e-14 * np.max(np.abs(a))

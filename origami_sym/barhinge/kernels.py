@@ -13,6 +13,8 @@ normal is nonzero and every angle lies in the open interval (-pi, pi) (see
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from origami_sym.errors import BarHingeError
@@ -24,7 +26,10 @@ ANGLE_MARGIN = 1e-6
 def module():
     from origami_sym.codegen.loader import load
 
-    return load("barhinge_kernels")
+    mod = load("barhinge_kernels")
+    # numba's on-disk cache of the compiled element loops re-imports their module by name
+    sys.modules.setdefault(mod.__name__, mod)
+    return mod
 
 
 def _cross(a, b):

@@ -5,9 +5,12 @@
 "old" is the code of commit 189e9e6 (monolithic generated panel kernel: the exact 12 x 12
 Hessian of 4 strains and 2 angles expanded in one CSE; assembly of mirrored element matrices
 through a gather + bincount), extracted with ``git archive`` into a temporary directory;
-"new" is this tree (panel kernel by the chain rule over its six measures; hinge kernel with the
-fold weights; symmetric upper-triangle assembly). Both run in separate subprocesses of the same
-run, alternating per case, on the same pattern: ``pattern_for(design, l, 4/l, 4/l)`` (a
+"new-numpy" is this tree with the NumPy kernels (ORIGAMI_SYM_NUMBA=0: panel kernel by the chain
+rule over its six measures, hinge kernel with the fold weights, symmetric upper-triangle
+assembly) and "new-numba" the same with the element loops compiled by numba (the default when
+numba is installed; a warm-up call first, so compile/cache-load time is excluded and reported
+separately as first_call_seconds). All run in separate subprocesses of the same run, alternating
+per case, on the same pattern: ``pattern_for(design, l, 4/l, 4/l)`` (a
 (8/l) x (8/l) panel grid; l = 2^-5: 65536 panels, 66049 vertices), a one-cell boundary strip
 clamped, at a random state (the rigid mechanism at theta = 0.3 plus noise 1e-2 l), for the
 Miura and a generic design with u0.v0 != 0.
@@ -71,13 +74,15 @@ def _case(design_text, level, repeat):
     out = {"panels": n_panels, "hinges": n_hinges, "vertices": system.n_vertices, "free_dofs": system.n_free,
            "nnz": system.nnz, "setup_seconds": setup, "rates": {}}
     for name, fn, n in cases:
+        t = time.perf_counter()
         fn()
+        first = time.perf_counter() - t
         wall = cpu = np.inf
         for _ in range(repeat):
             t, c = time.perf_counter(), time.process_time()
             fn()
             wall, cpu = min(wall, time.perf_counter() - t), min(cpu, time.process_time() - c)
-        out["rates"][name] = {"elements": n, "wall_seconds": wall, "cpu_seconds": cpu,
+        out["rates"][name] = {"elements": n, "wall_seconds": wall, "cpu_seconds": cpu, "first_call_seconds": first,
                               "per_second_wall": n / wall, "per_second_cpu": n / cpu}
     print(json.dumps(out))
 
@@ -98,8 +103,8 @@ def _machine():
     return info
 
 
-def _run(tree, design, level, repeat):
-    env = dict(os.environ, PYTHONPATH=tree, OPENBLAS_NUM_THREADS="1")
+def _run(tree, design, level, repeat, numba):
+    env = dict(os.environ, PYTHONPATH=tree, OPENBLAS_NUM_THREADS="1", ORIGAMI_SYM_NUMBA="1" if numba else "0")
     code = (f"import sys; sys.path.insert(0, {ROOT!r} + '/benchmarks'); import assembly_rate as a; "
             f"a._case({DESIGNS[design]!r}, {level}, {repeat})")
     load = os.getloadavg()
@@ -127,8 +132,8 @@ def main(argv=None):
         results = []
         for level in args.levels:
             for design in args.designs:
-                for version, tree in (("old", old_tree), ("new", ROOT)):
-                    row = _run(tree, design, level, args.repeat)
+                for version, tree, numba in (("old", old_tree, False), ("new-numpy", ROOT, False), ("new-numba", ROOT, True)):
+                    row = _run(tree, design, level, args.repeat, numba)
                     row.update(version=version, design=design, level=level)
                     results.append(row)
                     d = row["rates"]["System.derivatives"]

@@ -1,11 +1,14 @@
-"""SymPy derivation of the bar-and-hinge element kernels (Sec. 2.2): the measures' jets.
+"""SymPy derivation of the bar-and-hinge element kernels (Sec. 2.2), by the chain rule.
 
 The panel energy of eq:TotalBarHingeEnergy is a quadratic form in six measures m = (eps_1..4,
-psi_1, psi_2), E = ws/2 eps.Hs eps + wb/2 psi.Hb psi, so by the chain rule
-grad E = J^T W m and Hess E = J^T W J + sum_k (W m)_k d2m_k with W = diag(ws Hs, wb Hb) and J,
-d2m the measures' first and second derivatives. Only those are derived and generated here; the
-contraction with the (user) Hessians is a few batched products at assembly
-(:mod:`origami_sym.barhinge.kernels`). Three element jets:
+psi_1, psi_2), E = ws/2 eps.Hs eps + wb/2 psi.Hb psi, so grad E = J^T W m and
+Hess E = J^T W J + sum_k (W m)_k d2m_k with W = diag(ws Hs, wb Hb) and J, d2m the measures'
+first and second derivatives (:func:`panel_measures`). :func:`panel_expressions` writes exactly
+this with the user Hessians as parameters; the one CSE of the generated kernel then keeps
+every entry of J and d2m as one intermediate (2935 operations; differentiating the composed
+energy twice gave 5580). A contraction in NumPy instead (generated J, d2m; batched products)
+was measured slower than the fused lines: every pass over the element arrays streams them
+through memory (benchmarks/ASSEMBLY.md). The element jets:
 
 * the **bar** strain of eq:PanelStrain, eps = |v| / L - 1 of one bar vector v (4 per panel:
   edges a, b and diagonals p, q). It is *not* quadratic in the positions (a square root), but its
@@ -22,8 +25,7 @@ contraction with the (user) Hessians is a few batched products at assembly
   Its jet in the 9 variables goes through (S, C) (the chain rule of theta = arg(C + i S)):
   grad = (C grad S - S grad C)/r^2, Hess = (C Hess S - S Hess C)/r^2 - (g h^T + h g^T) with
   r^2 = S^2 + C^2, g = grad theta, h = (S grad S + C grad C)/r^2; the edge vectors are
-  differences of corners, so the corner derivatives are the constant incidence map applied
-  at assembly;
+  differences of corners, v = Q Y, so the corner jets are Q^T grad and Q^T Hess Q;
 * the **hinge** angle of a crease (15 coordinates, vertices o, e, p, q, s): the signed angle
   from nA = (e - o) x (p - o) to nB = (s - q) x (o - q) about the crease e - o. With
   o = y_{i,j}, e = y_{i+1,j}, p = y_{i,j+1}, q = y_{i,j-1}, s = y_{i+1,j-1} it is beta_{i,j}
@@ -32,8 +34,9 @@ contraction with the (user) Hessians is a few batched products at assembly
   eq:getGammas. (nB is not normal to the crease, so the dihedral form above does not apply.)
   Its Hessian is derived by the chain rule through the angle as a function of (d, n, m)
   (9 symbols), with d linear and n, m bilinear in the coordinates. The fold density
-  ws/2 (beta - beta0, gamma - gamma0).Hf(...) couples two hinges of a vertex; it is composed
-  from the hinge jets by the chain rule at assembly (:mod:`origami_sym.equilibrium.assembly`).
+  w/2 (beta - beta0, gamma - gamma0).Hf(...) couples two hinges of a vertex: the kernel takes
+  the per-hinge weights c1 = w (Hf z)_k, c2 = w Hf_kk (:func:`hinge_fold_expressions`); the
+  beta-gamma cross terms are added at assembly (:mod:`origami_sym.equilibrium.assembly`).
 
 The expressions are exact; only the order of operations differs from a direct derivative.
 

@@ -371,3 +371,18 @@ def test_numba_element_loops_equal_the_numpy_kernels(kernel):
     for a, b in zip(fn(*args, backend="numpy"), fn(*args, backend="numba")):
         assert a.shape == b.shape
         assert np.max(np.abs(a - b)) <= 1e-14 * np.max(np.abs(a))
+
+
+def test_compiled_scatter_equals_bincount_bit_for_bit():
+    """assembly.scatter_add compiled by numba adds in np.bincount's order: identical sums, also
+    for strided element arrays (the kernels' output columns)."""
+    from origami_sym.equilibrium import assembly
+
+    loop = kernels.jit(assembly._scatter_loop)
+    assert loop is not None, "numba missing: pip install '.[fast]'"
+    rng = np.random.default_rng(5)
+    slots = rng.integers(0, 500, size=(2000, 78))
+    values = rng.normal(size=(2000, 92))[:, 14:]  # strided, as the panel Hessian columns
+    out = np.zeros(500)
+    loop(slots, values, out)
+    assert np.array_equal(out, np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), 500))

@@ -13,6 +13,7 @@ normal is nonzero and every angle lies in the open interval (-pi, pi) (see
 
 from __future__ import annotations
 
+import os
 import sys
 
 import numpy as np
@@ -30,6 +31,18 @@ def module():
     # numba's on-disk cache of the compiled element loops re-imports their module by name
     sys.modules.setdefault(mod.__name__, mod)
     return mod
+
+
+def jit(fn):
+    """``numba.njit(cache=True)(fn)``, or None when numba is not installed or ORIGAMI_SYM_NUMBA=0
+    (the switch of the generated kernels' compiled element loops)."""
+    if os.environ.get("ORIGAMI_SYM_NUMBA", "1") == "0":
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba.njit(cache=True, error_model="numpy")(fn)
 
 
 def _cross(a, b):
@@ -126,5 +139,5 @@ def hinge_grad(Y, check=True):
     return module().hinge_grad(Y.reshape(len(Y), 15))
 
 
-__all__ = ["ANGLE_MARGIN", "DEGENERATE", "hinge", "hinge_check", "hinge_grad", "module", "panel", "panel_corners_check",
+__all__ = ["ANGLE_MARGIN", "DEGENERATE", "hinge", "hinge_check", "hinge_grad", "jit", "module", "panel", "panel_corners_check",
            "panel_grad"]

@@ -19,7 +19,7 @@ The sparsity pattern is built once. Symmetric (upper) assembly: every upper-tria
 (i <= j) of every element Hessian that couples two free dofs r = dof(i), c = dof(j) is mapped to
 the slot of the unordered pair (min(r, c), max(r, c)) in the global upper triangle, so an
 assembly sums only the element upper triangles (one ``np.bincount`` per element kind over
-precomputed slots, no gather), and the full CSR matrix over the free dofs is one gather of the
+precomputed slots, no gather; compiled by numba when installed), and the full CSR matrix over the free dofs is one gather of the
 upper sums through a precomputed map (each off-diagonal sum lands in its two mirror slots).
 """
 
@@ -39,6 +39,29 @@ def _upper_pairs(k):
     """(I, J) index lists of the upper triangle (row by row) of a k x k Hessian: the column
     order of the generated kernels' Hessian outputs."""
     return np.triu_indices(k)
+
+
+def _scatter_loop(slots, values, out):
+    for e in range(values.shape[0]):
+        for j in range(values.shape[1]):
+            out[slots[e, j]] += values[e, j]
+
+
+_COMPILED_SCATTER = []
+
+
+def scatter_add(slots, values, n):
+    """sum of ``values`` (n_el, k) into ``n`` bins by ``slots`` (n_el, k): np.bincount over the
+    flattened arrays, or the same loop compiled by numba when available (no flattening copy of
+    strided element arrays; the same order of additions, so the same sums bit for bit)."""
+    if not _COMPILED_SCATTER:
+        _COMPILED_SCATTER.append(kernels.jit(_scatter_loop))
+    loop = _COMPILED_SCATTER[0]
+    if loop is None:
+        return np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), n)
+    out = np.zeros(n)
+    loop(slots, values, out)
+    return out
 
 
 def _dofs(vertices):
@@ -140,7 +163,7 @@ class System:
         upper_keys = upper_keys[upper_keys >= 0]
         n_upper = len(upper_keys)
         # slot of each element entry in the upper sums; clamped entries go to slot n_upper (dropped)
-        self._slots = [np.where(k >= 0, np.searchsorted(upper_keys, k), n_upper).ravel() for k in keys]
+        self._slots = [np.where(k >= 0, np.searchsorted(upper_keys, k), n_upper) for k in keys]
         self._n_upper = n_upper
         # full CSR pattern: the upper keys and their mirrors, sorted; each full slot reads its upper sum
         r, c = upper_keys // nf, upper_keys % nf
@@ -195,7 +218,7 @@ class System:
             c1[ids[m]] += self.fold_weight[m] * h[m]
         pd, hd = self._gdofs
         n = 3 * self.n_vertices
-        grad = np.bincount(pd.ravel(), gp.ravel(), n) + np.bincount(hd.ravel(), (c1[:, None] * ga).ravel(), n)
+        grad = scatter_add(pd, gp, n) + scatter_add(hd, c1[:, None] * ga, n)
         return float(np.sum(E)) + E_fold, grad
 
     def derivatives(self, y):
@@ -217,10 +240,10 @@ class System:
         _, gh, hh = kernels.hinge(Yh, check=False, c1=c1, c2=c2)
         pd, hd = self._gdofs
         n = 3 * self.n_vertices
-        grad = np.bincount(pd.ravel(), gp.ravel(), n) + np.bincount(hd.ravel(), gh.ravel(), n)
-        scale = np.bincount(pd.ravel(), np.abs(gp).ravel(), n) + np.bincount(hd.ravel(), np.abs(gh).ravel(), n)
+        grad = scatter_add(pd, gp, n) + scatter_add(hd, gh, n)
+        scale = scatter_add(pd, np.abs(gp), n) + scatter_add(hd, np.abs(gh), n)
         n_slots = self._n_upper + 1
-        upper_sum = np.bincount(self._slots[0], hp.ravel(), n_slots) + np.bincount(self._slots[1], hh.ravel(), n_slots)
+        upper_sum = scatter_add(self._slots[0], hp, n_slots) + scatter_add(self._slots[1], hh, n_slots)
         if len(self._cross):
             v = self._cross
             w = self.fold_weight[v] * self.Hf[0, 1]
@@ -228,11 +251,11 @@ class System:
             _, ga = kernels.hinge_grad(Yh[np.concatenate([self.fold_beta[v], self.fold_gamma[v]])], check=False)
             gb, gg = ga[:len(v)], ga[len(v):]
             blk = w[:, None, None] * gb[:, :, None] * gg[:, None, :]
-            upper_sum += np.bincount(self._slots[2], (blk.reshape(len(v), -1) * self._cross_factor).ravel(), n_slots)
+            upper_sum += scatter_add(self._slots[2], blk.reshape(len(v), -1) * self._cross_factor, n_slots)
         data = upper_sum[self._full_from_upper]
         H = sps.csr_matrix((data, self._indices, self._indptr), shape=(self.n_free, self.n_free))
         E_bend = float(np.sum(E) - np.sum(Es))
         return (float(np.sum(Es)), E_bend, E_fold), grad, H, scale
 
 
-__all__ = ["CONVENTIONS", "System"]
+__all__ = ["CONVENTIONS", "System", "scatter_add"]

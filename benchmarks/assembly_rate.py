@@ -1,6 +1,7 @@
 """Element kernel and assembly rates of the bar-and-hinge solver, old vs new (issue 12, item 8).
 
     PYTHONPATH=. python3 benchmarks/assembly_rate.py --levels 4 5 --out benchmarks/results/assembly_rate.json
+    PYTHONPATH=. python3 benchmarks/assembly_rate.py --levels --stages 4 --out benchmarks/results/assembly_stages.json
 
 "old" is the code of commit 189e9e6 (monolithic generated panel kernel: the exact 12 x 12
 Hessian of 4 strains and 2 angles expanded in one CSE; assembly of mirrored element matrices
@@ -38,11 +39,10 @@ OLD_COMMIT = "189e9e6"
 DESIGNS = {"miura": "miura()", "generic": "vectors(t1=[1, -1/2, 0], t2=[1/3, 1, 1/2], t3=[-1, -1/2, 0], t4=[0, -1, 1/2])"}
 
 
-def _case(design_text, level, repeat):
-    """One (design, level) case in the current tree: prints one JSON line of timings."""
+def _system(design_text, level):
+    """The benchmark problem: System and state y (construction time included in setup_seconds)."""
     import numpy as np
 
-    from origami_sym.barhinge import kernels
     from origami_sym.barhinge.energy import BarHingeModel
     from origami_sym.barhinge.pattern import mechanism_deformation, pattern_for
     from origami_sym.designs.parse import parse_design
@@ -54,11 +54,19 @@ def _case(design_text, level, repeat):
     ell = 2.0 ** -level
     cells = int(round(4 / ell))
     pattern = pattern_for(design, ell, cells, cells)
-    mech = NumericMechanism(design)
-    y = mechanism_deformation(pattern, mech.state(0.3))
+    y = mechanism_deformation(pattern, NumericMechanism(design).state(0.3))
     y = y + 1e-2 * ell * np.random.default_rng(level).normal(size=y.shape)
+    return System(pattern, BarHingeModel(), clamped=strip(pattern, 1)), y
+
+
+def _case(design_text, level, repeat):
+    """One (design, level) case in the current tree: prints one JSON line of timings."""
+    import numpy as np
+
+    from origami_sym.barhinge import kernels
+
     t = time.perf_counter()
-    system = System(pattern, BarHingeModel(), clamped=strip(pattern, 1))
+    system, y = _system(design_text, level)
     setup = time.perf_counter() - t
     Yp = y.reshape(-1, 3)[system.panel_vertices]
     Yh = y.reshape(-1, 3)[system.hinge_vertices]
@@ -87,6 +95,49 @@ def _case(design_text, level, repeat):
     print(json.dumps(out))
 
 
+def _stages(design_text, level, repeat):
+    """CPU time of the stages of one System.derivatives call (this tree): prints one JSON line."""
+    import numpy as np
+
+    from origami_sym.barhinge import kernels
+    from origami_sym.equilibrium.assembly import scatter_add
+
+    system, y = _system(design_text, level)
+    Yh = y.reshape(-1, 3)[system.hinge_vertices]
+    pd, hd = system._gdofs
+    state = {}
+
+    def kernel_stage():
+        Yp = system._panel_args(y)
+        state["p"] = kernels.panel(Yp, system.inv_lengths, system.ws, system.wb, system.Hs, system.Hb, check=False)
+        state["h"] = kernels.hinge(Yh, check=False, c1=1.0, c2=0.5)
+
+    kernel_stage()
+    n, n_slots = 3 * system.n_vertices, system._n_upper + 1
+    stages = {
+        "input checks (panel_corners_check, hinge_check)": lambda: (kernels.panel_corners_check(system._panel_args(y)),
+                                                                     kernels.hinge_check(Yh)),
+        "gathers + generated kernels (panel, 2 hinges/panel)": kernel_stage,
+        "gradient and scale scatter": lambda: (scatter_add(pd, state["p"][2], n), scatter_add(hd, state["h"][1], n),
+                                               scatter_add(pd, np.abs(state["p"][2]), n),
+                                               scatter_add(hd, np.abs(state["h"][1]), n)),
+        "Hessian scatter (upper slots)": lambda: (scatter_add(system._slots[0], state["p"][3], n_slots),
+                                                  scatter_add(system._slots[1], state["h"][2], n_slots)),
+        "full CSR gather": lambda: np.zeros(n_slots)[system._full_from_upper],
+        "System.derivatives (all)": lambda: system.derivatives(y),
+    }
+    out = {}
+    for name, fn in stages.items():
+        fn()
+        best = np.inf
+        for _ in range(repeat):
+            c = time.process_time()
+            fn()
+            best = min(best, time.process_time() - c)
+        out[name] = {"cpu_seconds": best, "microseconds_per_panel": 1e6 * best / len(system.panel_vertices)}
+    print(json.dumps(out))
+
+
 def _machine():
     import numpy as np
     import scipy
@@ -103,24 +154,26 @@ def _machine():
     return info
 
 
-def _run(tree, design, level, repeat, numba):
+def _run(tree, design, level, repeat, numba, what="_case"):
     env = dict(os.environ, PYTHONPATH=tree, OPENBLAS_NUM_THREADS="1", ORIGAMI_SYM_NUMBA="1" if numba else "0")
     code = (f"import sys; sys.path.insert(0, {ROOT!r} + '/benchmarks'); import assembly_rate as a; "
-            f"a._case({DESIGNS[design]!r}, {level}, {repeat})")
+            f"a.{what}({DESIGNS[design]!r}, {level}, {repeat})")
     load = os.getloadavg()
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=tree)
     if res.returncode:
         raise SystemExit(f"{tree} {design} 2^-{level} failed:\n{res.stderr}")
     row = json.loads(res.stdout.strip().splitlines()[-1])
-    row["load_before"], row["load_after"] = load, os.getloadavg()
+    row["load_before"], row["load_after"] = list(load), list(os.getloadavg())
     return row
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--levels", type=int, nargs="+", default=[4, 5])
+    ap.add_argument("--levels", type=int, nargs="*", default=[4, 5], help="none: only --stages")
     ap.add_argument("--designs", nargs="+", default=list(DESIGNS), choices=list(DESIGNS))
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--stages", type=int, metavar="LEVEL",
+                    help="also break one System.derivatives of this tree (numba) into its stages at this level (Miura)")
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "results", "assembly_rate.json"))
     args = ap.parse_args(argv)
     from origami_sym.outputs import atomic_write_text
@@ -139,8 +192,13 @@ def main(argv=None):
                     d = row["rates"]["System.derivatives"]
                     print(f"{version} {design} 2^-{level}: derivatives {d['per_second_cpu']:.3g} panels/s CPU, "
                           f"{d['per_second_wall']:.3g} wall (load {row['load_before'][0]:.1f})", flush=True)
+        if args.stages is not None:
+            stages = _run(ROOT, "miura", args.stages, args.repeat, True, "_stages")
+            stages.update(level=args.stages, design="miura", version="new-numba")
     doc = {"machine": _machine(), "old_commit": OLD_COMMIT, "command": "PYTHONPATH=. python3 benchmarks/assembly_rate.py "
            + " ".join(argv if argv is not None else sys.argv[1:]), "results": results}
+    if args.stages is not None:
+        doc["stages"] = stages
     atomic_write_text(args.out, json.dumps(doc, indent=1) + "\n")
 
 

@@ -386,3 +386,21 @@ def test_compiled_scatter_equals_bincount_bit_for_bit():
     out = np.zeros(500)
     loop(slots, values, out)
     assert np.array_equal(out, np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), 500))
+
+
+def test_compiled_domain_checks_equal_the_numpy_checks(monkeypatch):
+    """panel_corners_check / hinge_check by the numba loop (default) and by NumPy return the same
+    angles to round-off; a bad element under numba still gets the NumPy error naming it."""
+    rng = np.random.default_rng(8)
+    Yp = np.stack([_random_panel(rng, True) for _ in range(500)]).reshape(-1, 4, 3)
+    Yh = np.stack([_hinge_at(a, rng) for a in rng.uniform(-3.0, 3.0, 500)]).reshape(-1, 5, 3)
+    assert kernels.jit(lambda x: x) is not None, "numba missing: pip install '.[fast]'"
+    fast = kernels.panel_corners_check(Yp), kernels.hinge_check(Yh)
+    with monkeypatch.context() as m:
+        m.setattr(kernels, "_COMPILED_CHECK", [None])
+        slow = kernels.panel_corners_check(Yp), kernels.hinge_check(Yh)
+    for a, b in zip(fast, slow):
+        assert a.shape == b.shape and np.max(np.abs(a - b)) <= 1e-14
+    Yh[7] = _hinge_at(np.pi - 1e-8, rng).reshape(5, 3)
+    with pytest.raises(BarHingeError, match="hinge 7 has angle"):
+        kernels.hinge_check(Yh)

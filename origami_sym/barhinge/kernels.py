@@ -49,6 +49,12 @@ def _cross(a, b):
     return np.cross(a, b)
 
 
+# (tail, head) corner pairs of the five vectors (d, n1, n2, m1, m2) of each checked angle
+_PANEL_ANGLE_VECTORS = np.array([[(1, 2), (0, 1), (0, 2), (2, 3), (1, 3)],    # psi_1: q, a x b, d x c
+                                 [(0, 3), (0, 1), (1, 3), (2, 3), (0, 2)]])  # psi_2: p, a x c, d x b
+_HINGE_ANGLE_VECTORS = np.array([(0, 1), (0, 1), (0, 2), (3, 4), (3, 0)])  # o, e, p, q, s
+
+
 def _check_normals(normals, edges, what, index_offset=0):
     for (n, (e1, e2)) in zip(normals, edges):
         size = np.linalg.norm(n, axis=-1)
@@ -73,9 +79,57 @@ def _check_angles(angle, what):
                             "the element is folded flat onto itself, outside the domain (-pi, pi) of the kernels")
 
 
+def _angle_loop(V, ok, out):
+    """Per element e and angle k: V[e, k] = (d, n1, n2, m1, m2) five 3-vectors, the angle
+    atan2(d.(n x m)/|d|, n.m) of n = n1 x n2, m = m1 x m2 into out[e, k]; ok[e] = 0 where a normal
+    is degenerate or an angle within ANGLE_MARGIN of +-pi (the checks below, element by element)."""
+    nrm = np.empty((2, 3))
+    for e in range(V.shape[0]):
+        good = 1
+        for k in range(V.shape[1]):
+            w = V[e, k]
+            for j in range(2):
+                a, b = w[1 + 2 * j], w[2 + 2 * j]
+                nrm[j, 0] = a[1] * b[2] - a[2] * b[1]
+                nrm[j, 1] = a[2] * b[0] - a[0] * b[2]
+                nrm[j, 2] = a[0] * b[1] - a[1] * b[0]
+                size = np.sqrt(nrm[j, 0] ** 2 + nrm[j, 1] ** 2 + nrm[j, 2] ** 2)
+                scale = np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2) * np.sqrt(b[0] ** 2 + b[1] ** 2 + b[2] ** 2)
+                if not size > DEGENERATE * scale:
+                    good = 0
+            n, m, d = nrm[0], nrm[1], w[0]
+            s = (d[0] * (n[1] * m[2] - n[2] * m[1]) + d[1] * (n[2] * m[0] - n[0] * m[2])
+                 + d[2] * (n[0] * m[1] - n[1] * m[0])) / np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+            angle = np.arctan2(s, n[0] * m[0] + n[1] * m[1] + n[2] * m[2])
+            if not np.pi - abs(angle) >= ANGLE_MARGIN:
+                good = 0
+            out[e, k] = angle
+        ok[e] = good
+
+
+_COMPILED_CHECK = []
+
+
+def _compiled_angles(V):
+    """Angles (n, k) of the checked elements by the numba loop, or None (numba absent, or a bad
+    element: the NumPy checks then raise their error naming it)."""
+    if not _COMPILED_CHECK:
+        _COMPILED_CHECK.append(jit(_angle_loop))
+    if _COMPILED_CHECK[0] is None:
+        return None
+    out, ok = np.empty(V.shape[:2]), np.empty(len(V), dtype=np.int8)
+    _COMPILED_CHECK[0](V, ok, out)
+    return out if ok.all() else None
+
+
 def panel_corners_check(Y):
     """Y (n, 4, 3) corners y00, y10, y01, y11: refuse degenerate panels and psi near +-pi;
     returns psi_1, psi_2 (n, 2) (eq:getBendAngles, eq:getBendAngles2)."""
+    Y = np.asarray(Y, dtype=float)
+    # (d, normal factors) of psi_1: q, (a, b), (d, c); psi_2: p, (a, c), (d, b)
+    psi = _compiled_angles(Y[:, _PANEL_ANGLE_VECTORS[:, :, 1]] - Y[:, _PANEL_ANGLE_VECTORS[:, :, 0]])
+    if psi is not None:
+        return psi
     y00, y10, y01, y11 = (Y[:, k] for k in range(4))
     a, b, c, d, p, q = y10 - y00, y01 - y00, y11 - y10, y11 - y01, y11 - y00, y01 - y10
     normals = [_cross(a, b), _cross(d, c), _cross(a, c), _cross(d, b)]
@@ -114,6 +168,11 @@ def panel_grad(Y, inv_lengths, ws, wb, Hs, Hb, check=True):
 
 def hinge_check(Y):
     """Y (n, 5, 3) = o, e, p, q, s: refuse degenerate hinges and angles near +-pi; returns the angles."""
+    Y = np.asarray(Y, dtype=float)
+    # d = e - o, nA = (e - o) x (p - o), nB = (s - q) x (o - q)
+    angle = _compiled_angles((Y[:, _HINGE_ANGLE_VECTORS[:, 1]] - Y[:, _HINGE_ANGLE_VECTORS[:, 0]])[:, None])
+    if angle is not None:
+        return angle[:, 0]
     o, e, p, q, s = (Y[:, k] for k in range(5))
     nA, nB = _cross(e - o, p - o), _cross(s - q, o - q)
     _check_normals([nA, nB], [(e - o, p - o), (s - q, o - q)], "hinge")

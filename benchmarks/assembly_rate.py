@@ -1,7 +1,6 @@
 """Element kernel and assembly rates of the bar-and-hinge solver, old vs new (issue 12, item 8).
 
-    PYTHONPATH=. python3 benchmarks/assembly_rate.py --levels 4 5 --out benchmarks/results/assembly_rate.json
-    PYTHONPATH=. python3 benchmarks/assembly_rate.py --levels --stages 4 --out benchmarks/results/assembly_stages.json
+    PYTHONPATH=. python3 benchmarks/assembly_rate.py --levels 4 5 --stages 4 --out benchmarks/results/assembly_rate.json
 
 "old" is the code of commit 189e9e6 (monolithic generated panel kernel: the exact 12 x 12
 Hessian of 4 strains and 2 angles expanded in one CSE; assembly of mirrored element matrices

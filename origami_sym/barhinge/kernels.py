@@ -9,6 +9,10 @@ normal is nonzero and every angle lies in the open interval (-pi, pi) (see
   coincident corners) - the angle and its derivatives are undefined there;
 * an angle within ANGLE_MARGIN of +-pi: atan2 jumps by 2 pi there (a crease or panel folded
   flat onto itself), so the energy is discontinuous and its derivatives meaningless.
+
+Backends: with numba installed (``pip install 'origami-sym[fast]'``) the generated element loops
+and the checks here run compiled (cached on disk after the first compile); without it, or with
+ORIGAMI_SYM_NUMBA=0, the same generated lines run as NumPy array operations.
 """
 
 from __future__ import annotations

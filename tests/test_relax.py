@@ -240,7 +240,7 @@ def test_pardiso_option_agrees_with_superlu_or_names_the_missing_extra(small):
 
     pattern, x, y, clamped = small
     system = System(pattern, BarHingeModel(), clamped=clamped)
-    y1, rep1 = newton(system, y)
+    y1, rep1 = newton(system, y, options=NewtonOptions(solver="superlu"))
     try:
         opt = NewtonOptions(solver="pardiso")
     except BarHingeError as exc:  # pypardiso not installed: the message names the extra
@@ -251,3 +251,129 @@ def test_pardiso_option_agrees_with_superlu_or_names_the_missing_extra(small):
     np.testing.assert_allclose(y2, y1, atol=1e-10)
     with pytest.raises(BarHingeError, match="unknown linear solver"):
         NewtonOptions(solver="magic")
+
+
+# -- the linear solvers of the Newton directions (origami_sym.equilibrium.linear) ------------------
+def _stencil_matrix(n1, n2, clamped):
+    """An SPD matrix with the Hessian's pattern on an n1 x n2 vertex grid: every pair of free
+    vertices with |di| <= 2, |dj| <= 2 but not both 2 (the 21-vertex stencil) coupled by a 3 x 3
+    block; diagonally dominant. Over the free dofs in the assembly's order."""
+    import scipy.sparse as sps
+
+    idx = np.arange(n1 * n2).reshape(n1, n2)
+    rows, cols = [], []
+    for di in range(-2, 3):
+        for dj in range(-2, 3):
+            if abs(di) == 2 and abs(dj) == 2:
+                continue
+            a = idx[max(0, -di):n1 - max(0, di), max(0, -dj):n2 - max(0, dj)]
+            b = idx[max(0, di):n1 + min(0, di), max(0, dj):n2 + min(0, dj)]
+            rows.append(a.ravel())
+            cols.append(b.ravel())
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    off = r != c
+    V = sps.coo_matrix((-np.ones(off.sum()), (r[off], c[off])), shape=(n1 * n2,) * 2).tocsr()
+    V = V + sps.diags(np.full(n1 * n2, 25.0))  # at most 20 neighbours at -1: strictly dominant
+    A = sps.kron(V, np.ones((3, 3)) * 0.1 + np.eye(3)).tocsr()
+    free = np.flatnonzero(np.repeat(~clamped.reshape(-1), 3))
+    return A[free][:, free].tocsr()
+
+
+def test_nested_dissection_is_a_permutation_and_cuts_the_fill():
+    """The lattice nested dissection orders every free dof exactly once (clamped rows and columns
+    left out), keeps the 3 dofs of a vertex together, and its Cholesky factor of a matrix with the
+    Hessian's 21-vertex stencil has fewer entries than the natural (row by row, banded) order's
+    and than SuperLU's own minimum degree (MMD_AT_PLUS_A) order's (counted by SciPy's SuperLU with
+    diagonal pivots, an independent factorization; 64 x 64 vertices)."""
+    import scipy.sparse.linalg as spla
+
+    from origami_sym.equilibrium.linear import dof_permutation, nested_dissection
+
+    n1, n2 = 64, 64
+    clamped = np.zeros((n1, n2), bool)
+    clamped[0], clamped[:, -1] = True, True
+    perm = dof_permutation((n1, n2), clamped)
+    n_free = 3 * int((~clamped).sum())
+    assert np.array_equal(np.sort(perm), np.arange(n_free))
+    assert np.all(perm[0::3] % 3 == 0) and np.array_equal(perm[1::3], perm[0::3] + 1)
+    assert np.array_equal(np.sort(nested_dissection((n1, n2))), np.arange(n1 * n2))
+    A = _stencil_matrix(n1, n2, clamped)
+
+    def fill(p, spec="NATURAL"):
+        lu = spla.splu(A[p][:, p].tocsc(), permc_spec=spec, diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        return lu.L.nnz
+
+    natural, nd, mmd = fill(np.arange(n_free)), fill(perm), fill(np.arange(n_free), "MMD_AT_PLUS_A")
+    assert nd < 0.6 * natural and nd < mmd, (nd, natural, mmd)
+
+
+def test_every_solver_gives_the_same_direction_as_superlu(small):
+    """(H + mu I) dx = -g by CHOLMOD (nested dissection), SuperLU on the nested-dissection order
+    and the default SuperLU agree with a dense LAPACK solve (numpy.linalg.solve) to 1e-9
+    relative, at a shift that makes the matrix positive definite (checked by its eigenvalues)."""
+    from origami_sym.equilibrium.linear import Factorization, available, dof_permutation
+
+    pattern, x, y, clamped = small
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    _, g_full, H, _ = system.derivatives(y)
+    g = g_full[system.free]
+    D = H.toarray()
+    lam = np.linalg.eigvalsh(D)
+    mu = 0.0 if lam[0] > 1e-6 * lam[-1] else 1e-3 * lam[-1] - lam[0]
+    reference = np.linalg.solve(D + mu * np.eye(len(D)), g)
+    perm = dof_permutation(pattern.shape, system.clamped)
+    solvers = ["cholmod", "superlu-nd", "superlu"] + (["pardiso"] if available("pardiso") else [])
+    for solver in solvers:
+        f = Factorization(solver, perm)
+        for _ in range(2):  # the second call reuses the symbolic analysis
+            dx = f.solve(H, mu, g)
+            assert np.linalg.norm(dx - reference) <= 1e-9 * np.linalg.norm(reference), solver
+
+
+def test_cholmod_refuses_an_indefinite_matrix(small):
+    """CHOLMOD's Cholesky raises ArithmeticError on H - mu I with mu above the smallest eigenvalue
+    (what makes Newton's shift loop grow mu) and succeeds again on the same pattern afterwards."""
+    from origami_sym.equilibrium.linear import Factorization, dof_permutation
+
+    pattern, x, y, clamped = small
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    _, g_full, H, _ = system.derivatives(y)
+    lam = np.linalg.eigvalsh(H.toarray())
+    f = Factorization("cholmod", dof_permutation(pattern.shape, system.clamped))
+    with pytest.raises(ArithmeticError):
+        f.solve(H, -0.5 * (lam[0] + lam[1]) if lam[0] > 0 else 0.0, g_full[system.free])
+    shift = max(0.0, -lam[0]) + 1e-3 * lam[-1]
+    dx = f.solve(H, shift, g_full[system.free])
+    assert np.all(np.isfinite(dx))
+
+
+def test_newton_with_cholmod_reaches_the_superlu_state(small):
+    """The default solver ("auto" = CHOLMOD when cvxopt is installed) and SuperLU reach the same
+    equilibrium, from a start rough enough to need the shift, and the report names the solver."""
+    from origami_sym.equilibrium.newton import NewtonOptions
+
+    pattern, x, _, clamped = small
+    y0 = x + 0.3 * pattern.ell * np.random.default_rng(2).normal(size=x.shape)
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    opt = NewtonOptions()
+    assert opt.solver == "cholmod"
+    y1, rep1 = newton(system, y0, options=opt)
+    y2, rep2 = newton(system, y0, options=NewtonOptions(solver="superlu"))
+    assert rep1.converged and rep2.converged
+    assert "CHOLMOD" in rep1.solver and "nested dissection" in rep1.solver and "MMD" in rep2.solver
+    assert max(h["shift"] for h in rep1.history) > 0
+    np.testing.assert_allclose(y1, y2, atol=1e-9)
+    assert abs(sum(rep1.energies) - sum(rep2.energies)) <= 1e-12 * abs(sum(rep2.energies))
+
+
+def test_missing_optional_solver_is_named_and_auto_falls_back(monkeypatch):
+    import sys
+
+    from origami_sym.equilibrium.linear import check_solver
+    from origami_sym.equilibrium.newton import NewtonOptions
+    from origami_sym.errors import BarHingeError
+
+    monkeypatch.setitem(sys.modules, "cvxopt", None)  # import cvxopt now raises ImportError
+    with pytest.raises(BarHingeError, match=r"needs the optional package cvxopt: pip install 'origami-sym\[cholmod\]'"):
+        check_solver("cholmod")
+    assert NewtonOptions().solver == "superlu-nd"

@@ -3,12 +3,16 @@
 Minimizes Pi(y) = E_tot(y) - f.y (eq:TotalBarHingeEnergy plus the work of dead loads f) over
 the free dofs; the clamped dofs keep their values.
 
-* Direction: solve (H + mu I) dx = -g with SciPy's SuperLU (``scipy.sparse.linalg.splu``,
-  ordering MMD_AT_PLUS_A for the symmetric pattern). Indefinite Hessians (buckling, saddles of
-  the initial guess) are handled by a shift: mu starts at 0 (or a tenth of the last accepted
-  shift); while the factorization fails or dx is not a descent direction
-  (g.dx >= -1e-12 |g| |dx|), mu grows by 10x from 1e-8 mean|diag H|. A factorization of an
-  indefinite matrix can still give a descent direction; the line search keeps it safe.
+* Direction: solve (H + mu I) dx = -g with a sparse direct solver (:mod:`.linear`; the default
+  ``"auto"`` is CHOLMOD's supernodal Cholesky with the lattice nested-dissection ordering when
+  cvxopt is installed, else SciPy's SuperLU with the same ordering; the choice is measured in
+  benchmarks/RELAX.md). The ordering and CHOLMOD's symbolic analysis are computed once per solve
+  (the pattern is fixed) and reused for every iteration and shift. Indefinite Hessians
+  (buckling, saddles of the initial guess) are handled by a shift: mu starts at 0 (or a tenth of
+  the last accepted shift); while the factorization fails (singular; not positive definite for
+  Cholesky) or dx is not a descent direction (g.dx >= -1e-12 |g| |dx|), mu grows by 10x from
+  1e-8 mean|diag H|. An LU factorization of an indefinite matrix can still give a descent
+  direction; the line search keeps it safe.
 * Step: Armijo backtracking (c = 1e-4, halving) on Pi; a trial point outside the kernels'
   domain (degenerate panel, angle at +-pi) counts as Pi = +inf. Every accepted step lowers Pi.
 * Convergence: |g_free|_2 <= max(gtol g_ref, floor), g_ref = |g_free(y0)|_2 (the gradient of
@@ -26,16 +30,13 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sps
-import scipy.sparse.linalg as spla
 
+from origami_sym.equilibrium.linear import SOLVERS, Factorization, check_solver, default_solver, dof_permutation
 from origami_sym.errors import BarHingeError
 
-SOLVERS = {"superlu": "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)",
-           "pardiso": "pypardiso (Intel MKL PARDISO; optional extra origami-sym[pardiso])"}
 EPS = np.finfo(float).eps
 ROUNDOFF = 1e3 * EPS  # relative size of the round-off of Pi (a sum of many element energies)
-SOLVER = SOLVERS["superlu"]
+SOLVER = SOLVERS["superlu"]  # the always-available fallback
 
 
 @dataclass
@@ -44,17 +45,12 @@ class NewtonOptions:
     max_iter: int = 60
     armijo: float = 1e-4
     max_backtracks: int = 40
-    solver: str = "superlu"  # or "pardiso" (pypardiso, optional)
+    solver: str = "auto"  # "auto" (resolved here: see linear.default_solver) or a key of linear.SOLVERS
 
     def __post_init__(self):
-        if self.solver not in SOLVERS:
-            raise BarHingeError(f"unknown linear solver {self.solver!r}; choose one of {', '.join(SOLVERS)}")
-        if self.solver == "pardiso":
-            try:
-                import pypardiso  # noqa: F401
-            except ImportError as exc:
-                raise BarHingeError("solver 'pardiso' needs the optional package pypardiso: "
-                                    "pip install 'origami-sym[pardiso]'") from exc
+        if self.solver == "auto":
+            self.solver = default_solver()
+        check_solver(self.solver)
 
 
 @dataclass
@@ -87,30 +83,17 @@ class _Problem:
         return sum(E) - work, E
 
 
-def _solve_pardiso(A, g):
-    import pypardiso
-
-    solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite (Bunch-Kaufman pivoting)
-    return -solver.solve(sps.triu(A, format="csr"), g)
-
-
-def _direction(H, g, mu_start, solver="superlu"):
+def _direction(H, g, mu_start, factorization):
     diag = np.abs(H.diagonal())
     dscale = float(np.mean(diag)) if diag.size else 1.0
     mu = mu_start
-    eye = sps.identity(H.shape[0], format="csc")
-    Hc = H.tocsc()
     for _ in range(40):
         try:
-            A = Hc + mu * eye if mu else Hc
-            if solver == "pardiso":
-                dx = _solve_pardiso(A, g)
-            else:
-                dx = -spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(g)
+            dx = -factorization.solve(H, mu, g)
             gd = float(g @ dx)
             if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
                 return dx, mu
-        except (RuntimeError, ValueError):  # exactly singular factor (SuperLU) / PARDISO error
+        except ArithmeticError:  # singular, or not positive definite (Cholesky)
             pass
         mu = max(10 * mu, 1e-8 * dscale)
     raise BarHingeError("Newton: no descent direction even with a large shift (the Hessian is not finite?)")
@@ -126,6 +109,8 @@ def newton(system, y0, forces=None, options=None, callback=None):
         raise BarHingeError("initial vertex positions contain non-finite values")
     prob = _Problem(system, forces, y)
     free = system.free
+    perm = dof_permutation(system.pattern.shape, system.clamped) if opt.solver in ("cholmod", "superlu-nd") else None
+    factorization = Factorization(opt.solver, perm)
     pi, E = prob.potential(y)
     if not np.isfinite(pi):
         system.energy(y.reshape(system.x.shape))  # raises the kernel's message
@@ -146,7 +131,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         if it == opt.max_iter:
             break
-        dx, mu = _direction(H, g, mu / 10, opt.solver)
+        dx, mu = _direction(H, g, mu / 10, factorization)
         slope = float(g @ dx)
         t, accepted = 1.0, False
         if -slope <= ROUNDOFF * abs(pi):

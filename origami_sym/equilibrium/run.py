@@ -128,14 +128,15 @@ def _loaded_level(design, plan, level, model, cells, fold_convention, options, k
 
 def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alpha_s=-3.0, alpha_f=1.0,
               bending_hessian=None, fold_convention="both", cells=None, load_steps=None, gtol=1e-10,
-              max_iter=60, solver="superlu", out=None, keep=False):
+              max_iter=60, solver="auto", out=None, keep=False):
     """Relax ``design`` (DESIGN text, a Design, or a FOLD file of a parallelogram pattern) in
     ``scene`` for l = 2^-K, K in ``levels`` (a FOLD pattern is relaxed once, at its own l).
 
     ``bending_hessian``: (H11, H12, H22) for all panels (default identity); ``fold_convention``:
     "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.equilibrium.assembly`);
     ``out``: directory for reference/initial/relaxed FOLD files, table.md, table.json, plots.
-    ``solver``: "superlu" (SciPy, default) or "pardiso" (optional pypardiso).
+    ``solver``: "auto" (default: CHOLMOD when cvxopt is installed, else SuperLU with nested
+    dissection), "cholmod", "superlu-nd", "superlu" or "pardiso" (see :mod:`origami_sym.equilibrium.linear`).
     ``keep=True`` keeps the vertex arrays under ``levels[k]["arrays"]`` (not JSON)."""
     from origami_sym.designs.hessian import parse_hessian
     from origami_sym.equilibrium.assembly import CONVENTIONS
@@ -177,7 +178,7 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
                   "stretching_hessian": model.phi_str.H.tolist(), "bending_hessians": model.bending_hessians.tolist(),
                   "fold_hessian": model.phi_fold.H.tolist(), "fold_convention": fold_convention}
     result = {"design": d.label if hasattr(d, "label") else str(design), "scene": scene_name, "model": model_info,
-              "solver": SOLVERS[solver]}
+              "solver": SOLVERS[options.solver]}
     keep_arrays = keep or out is not None
     if scene_name == "recovery":
         from origami_sym.equilibrium.recovery_scene import recovery_study

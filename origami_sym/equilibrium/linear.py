@@ -1,0 +1,196 @@
+"""Sparse direct solvers for the Newton directions, and the nested-dissection ordering of the lattice.
+
+The Hessian over the free dofs couples vertex (i, j) with every vertex (i', j') with
+|i - i'| <= 2 and |j - j'| <= 2 except the four corners (21-vertex stencil: a fold term joins the
+beta hinge of eq:getBetas and the gamma hinge of eq:getGammas at one vertex, together 3 x 3
+vertices, and two such terms overlap by one row or column). Two lattice lines of vertices
+therefore separate the grid. :func:`nested_dissection` orders the free vertices by recursive
+bisection of the (i, j) index box along its longer side with a separator of two lattice lines,
+the two halves first and the separator last (George's nested dissection, O(n log n) factor
+entries and O(n^1.5) factorization work on a 2D grid of n vertices).
+
+Solvers (the key is ``NewtonOptions.solver``):
+
+* ``"cholmod"``: CHOLMOD's supernodal Cholesky (SuiteSparse, bundled by the ``cvxopt`` wheel;
+  optional extra ``origami-sym[cholmod]``) with the nested-dissection permutation; the symbolic
+  analysis is done once per pattern and reused for every shift and iteration. It factors only
+  positive definite matrices: an indefinite H + mu I raises, and Newton's shift loop grows mu.
+* ``"superlu-nd"``: SciPy's SuperLU on the symmetrically permuted matrix P A P^T (nested
+  dissection) with natural column order and diagonal pivoting preferred (``SymmetricMode``).
+* ``"superlu"``: SciPy's SuperLU with its own MMD_AT_PLUS_A ordering (the always-available
+  fallback).
+* ``"pardiso"``: Intel MKL PARDISO through ``pypardiso`` (optional extra ``origami-sym[pardiso]``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+
+from origami_sym.errors import BarHingeError
+
+SEPARATOR_WIDTH = 2  # lattice lines per separator: the Hessian couples vertices up to 2 apart
+LEAF = 4  # boxes with no side longer than this are ordered row by row
+
+SOLVERS = {
+    "cholmod": "CHOLMOD supernodal Cholesky (SuiteSparse via cvxopt), lattice nested dissection",
+    "superlu-nd": "scipy.sparse.linalg.splu (SuperLU), lattice nested dissection, symmetric mode",
+    "superlu": "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)",
+    "pardiso": "pypardiso (Intel MKL PARDISO, its own METIS ordering; optional extra origami-sym[pardiso])",
+}
+EXTRAS = {"cholmod": ("cvxopt", "cholmod"), "pardiso": ("pypardiso", "pardiso")}
+
+
+def available(solver):
+    """True when the package behind ``solver`` imports."""
+    if solver not in EXTRAS:
+        return solver in SOLVERS
+    try:
+        __import__(EXTRAS[solver][0])
+    except ImportError:
+        return False
+    return True
+
+
+def check_solver(solver):
+    """Raise a one-line BarHingeError for an unknown solver or one whose optional package is missing."""
+    if solver not in SOLVERS:
+        raise BarHingeError(f"unknown linear solver {solver!r}; choose one of {', '.join(SOLVERS)}")
+    if not available(solver):
+        package, extra = EXTRAS[solver]
+        raise BarHingeError(f"solver {solver!r} needs the optional package {package}: "
+                            f"pip install 'origami-sym[{extra}]' (or choose --solver superlu)")
+
+
+def default_solver():
+    """The measured fastest solver that is installed (benchmarks/RELAX.md), else SuperLU."""
+    return "cholmod" if available("cholmod") else "superlu-nd"
+
+
+# -- ordering -----------------------------------------------------------------------------------
+def nested_dissection(shape, clamped=None, leaf=LEAF, width=SEPARATOR_WIDTH):
+    """Elimination order of the free vertices of an (n1, n2) vertex grid (flat indices i * n2 + j).
+
+    Recursive bisection of the index box along its longer side; the separator is ``width``
+    consecutive lattice lines in the middle, ordered after both halves."""
+    n1, n2 = (int(s) for s in shape)
+    idx = np.arange(n1 * n2).reshape(n1, n2)
+    pieces = []
+
+    def order(r0, r1, c0, c1):
+        h, w = r1 - r0, c1 - c0
+        if h <= 0 or w <= 0:
+            return
+        if max(h, w) <= max(leaf, width + 2):
+            pieces.append(idx[r0:r1, c0:c1].ravel())
+            return
+        if h >= w:
+            m = r0 + (h - width) // 2
+            order(r0, m, c0, c1)
+            order(m + width, r1, c0, c1)
+            pieces.append(idx[m:m + width, c0:c1].ravel())
+        else:
+            m = c0 + (w - width) // 2
+            order(r0, r1, c0, m)
+            order(r0, r1, m + width, c1)
+            pieces.append(idx[r0:r1, m:m + width].ravel())
+
+    order(0, n1, 0, n2)
+    vertices = np.concatenate(pieces) if pieces else np.zeros(0, dtype=np.int64)
+    if clamped is not None:
+        clamped = np.asarray(clamped, dtype=bool).reshape(-1)
+        vertices = vertices[~clamped[vertices]]
+    return vertices
+
+
+def dof_permutation(shape, clamped):
+    """Nested-dissection permutation of the free dofs (3 per free vertex, x y z kept together):
+    ``perm[k]`` is the free-dof index eliminated k-th."""
+    clamped = np.asarray(clamped, dtype=bool).reshape(-1)
+    fmap = -np.ones(3 * clamped.size, dtype=np.int64)
+    free = np.flatnonzero(np.repeat(~clamped, 3))
+    fmap[free] = np.arange(free.size)
+    vertices = nested_dissection(shape, clamped)
+    return fmap[(3 * vertices[:, None] + np.arange(3)).ravel()]
+
+
+# -- factorizations -----------------------------------------------------------------------------
+class Factorization:
+    """Factor H + mu I for one sparsity pattern, many values; ``solve(H, mu, b)`` returns
+    (H + mu I)^-1 b or raises ArithmeticError when the factorization fails (singular, or not
+    positive definite for CHOLMOD)."""
+
+    def __init__(self, solver, perm=None):
+        check_solver(solver)
+        self.solver, self.perm = solver, perm
+        self._symbolic = None
+        if solver in ("cholmod", "superlu-nd") and perm is None:
+            raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
+        if perm is not None:
+            self._inverse = np.empty_like(perm)
+            self._inverse[perm] = np.arange(perm.size)
+
+    def solve(self, H, mu, b):
+        if self.solver == "cholmod":
+            return self._cholmod(H, mu, b)
+        A = H + mu * sps.identity(H.shape[0], format="csr") if mu else H
+        if self.solver == "superlu-nd":
+            p = self.perm
+            Ap = A.tocsr()[p][:, p].tocsc()
+            try:
+                lu = spla.splu(Ap, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+            except RuntimeError as exc:  # exactly singular
+                raise ArithmeticError(str(exc)) from exc
+            return lu.solve(b[p])[self._inverse]
+        if self.solver == "pardiso":
+            import pypardiso
+
+            try:
+                return pypardiso.PyPardisoSolver(mtype=-2).solve(sps.triu(A, format="csr"), b)
+            except Exception as exc:  # PyPardisoError and friends: report as a failed factorization
+                raise ArithmeticError(str(exc)) from exc
+        try:
+            return spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+        except RuntimeError as exc:
+            raise ArithmeticError(str(exc)) from exc
+
+    def _cholmod(self, H, mu, b):
+        from cvxopt import cholmod, matrix, spmatrix
+
+        H = H.tocsr()
+        n = H.shape[0]
+        if self._symbolic is None or not (np.array_equal(H.indptr, self._indptr) and np.array_equal(H.indices, self._indices)):
+            # the upper triangle, in CSC order (H is symmetric: the CSR row i read as column i)
+            row_of = np.repeat(np.arange(n), np.diff(H.indptr))
+            keep = H.indices <= row_of
+            self._indptr, self._indices = H.indptr.copy(), H.indices.copy()
+            self._keep = np.flatnonzero(keep)
+            I, J = H.indices[keep].astype(np.int64), row_of[keep]
+            self._diagonal = np.flatnonzero(I == J)
+            if self._diagonal.size != n:
+                raise BarHingeError("the Hessian pattern lacks diagonal entries (a free dof in no element?)")
+            self._A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
+            if not (np.array_equal(np.array(self._A.I).ravel(), I) and np.array_equal(np.array(self._A.J).ravel(), J)):
+                raise BarHingeError("the Hessian's CSR indices are not sorted (expected the assembly's canonical CSR)")
+            self._symbolic = None
+        values = H.data[self._keep]
+        values[self._diagonal] += mu
+        A = self._A
+        A.V = matrix(values)  # same pattern, column-major order: new values without a rebuild
+        saved = dict(cholmod.options)
+        cholmod.options.update(supernodal=2, nmethods=1)  # supernodal LL^T; exactly our ordering
+        try:
+            if self._symbolic is None:
+                self._symbolic = cholmod.symbolic(A, p=matrix(self.perm.astype(np.int64)), uplo="U")
+            cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
+            x = matrix(np.asarray(b, dtype=float).reshape(-1, 1))
+            cholmod.solve(self._symbolic, x)
+        finally:
+            cholmod.options.clear()
+            cholmod.options.update(saved)
+        return np.array(x).reshape(-1)
+
+
+__all__ = ["SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
+           "nested_dissection"]

@@ -66,6 +66,7 @@ class NewtonReport:
     solver: str = SOLVER
     seconds: float = 0.0
     reason: str = ""
+    timings: dict = field(default_factory=dict)  # seconds: derivatives (assembly), linear (solves), rest (line search)
 
 
 class _Problem:
@@ -116,8 +117,11 @@ def newton(system, y0, forces=None, options=None, callback=None):
         system.energy(y.reshape(system.x.shape))  # raises the kernel's message
     history, mu, g_ref, reason = [], 0.0, None, "max_iter"
     converged = False
+    timings = {"derivatives": 0.0, "linear": 0.0}
     for it in range(opt.max_iter + 1):
+        clock = time.perf_counter()
         E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
+        timings["derivatives"] += time.perf_counter() - clock
         g = g_full[free] - (0.0 if prob.f is None else prob.f[free])
         gn = float(np.linalg.norm(g))
         floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
@@ -131,7 +135,9 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         if it == opt.max_iter:
             break
+        clock = time.perf_counter()
         dx, mu = _direction(H, g, mu / 10, factorization)
+        timings["linear"] += time.perf_counter() - clock
         slope = float(g @ dx)
         t, accepted = 1.0, False
         if -slope <= ROUNDOFF * abs(pi):
@@ -173,8 +179,10 @@ def newton(system, y0, forces=None, options=None, callback=None):
             history.append({"iteration": it + 1, "Pi": pi, "grad_norm": gn, "shift": mu})
             break
     work = 0.0 if prob.f is None else float(prob.f @ (y - prob.y0))
+    seconds = time.perf_counter() - t0
+    timings["rest"] = seconds - timings["derivatives"] - timings["linear"]
     report = NewtonReport(converged, history[-1]["iteration"], gn, g_ref, floor, tuple(E), work, history,
-                          solver=SOLVERS[opt.solver], seconds=time.perf_counter() - t0, reason=reason)
+                          solver=SOLVERS[opt.solver], seconds=seconds, reason=reason, timings=timings)
     return y.reshape(system.x.shape), report
 
 

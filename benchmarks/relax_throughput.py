@@ -5,11 +5,19 @@
 1. Kernel rates: generated panel kernel (energy + gradient + 12x12 Hessian) and hinge kernel
    (angle + gradient + 15x15 Hessian), elements/s, on the l = 2^-5 Miura pattern.
 2. Assembly rate: ``System.derivatives`` (kernels + fold chain rule + CSR bincount), panels/s.
-3. Newton time to solution and peak resident memory (each level in its own subprocess, so
-   ru_maxrss is that solve's peak) for the item-5 problem: Miura bend recovery sequence, one-cell
-   boundary strip clamped, interior relaxed; and, in the same subprocess, the baseline users
-   would write - ``scipy.optimize.minimize(method="L-BFGS-B", jac=True)`` on the same energy and
-   gradient (first-order kernels) - to the same gradient norm Newton reached, or until a time cap.
+3. Linear solvers and orderings on the same matrices (the first Newton Hessian per level, one
+   subprocess per level): CHOLMOD with the lattice nested dissection and with its own AMD,
+   SuperLU with MMD_AT_PLUS_A, COLAMD and the nested dissection, QDLDL (AMD) and PARDISO (METIS)
+   where installed; ordering, symbolic, factor and solve seconds, factor entries, the work
+   sum_j c_j^2 of a Cholesky factor with c_j entries in column j, and the solve's residual.
+4. Newton time to solution (split into Hessian assemblies, cheap gradients, linear solves and the
+   rest) and peak resident memory (each level in its own subprocess, so ru_maxrss is that
+   solve's peak; the setup's peak is recorded separately) for the item-5 problem: Miura bend
+   recovery sequence, one-cell boundary strip clamped, interior relaxed; and, in the same
+   subprocess, the baseline users would write - ``scipy.optimize.minimize(method="L-BFGS-B",
+   jac=True)`` on the same energy and gradient (first-order kernels) - to the same gradient norm
+   Newton reached, or until max(cap, 10.5 x Newton's time), which decides the >= 10x claim.
+   The load average is recorded next to every timing (the machine is shared).
 """
 
 from __future__ import annotations
@@ -68,7 +76,7 @@ def _rss_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def linear_comparison(level):
+def linear_comparison(level, methods=("CHOLMOD", "SuperLU", "QDLDL", "PARDISO")):
     """Every solver and ordering on the same matrix: the first Newton Hessian (recovery state) of
     ``level``; prints one JSON line. Ordering, symbolic analysis, numeric factorization and solve
     are timed separately where the library separates them (SuperLU orders inside splu)."""
@@ -84,11 +92,11 @@ def linear_comparison(level):
     n = H.shape[0]
     rows = []
 
-    def record(name, ordering, symbolic, factor, solve_s, nnz, x, note=""):
+    def record(name, ordering, symbolic, factor, solve_s, nnz, x, note="", work=None):
         residual = float(np.linalg.norm(H @ x - b) / np.linalg.norm(b))
         rows.append({"method": name, "ordering_s": ordering, "symbolic_s": symbolic, "factor_s": factor,
                      "solve_s": solve_s, "factor_nnz": int(nnz), "residual": residual, "note": note,
-                     "load": os.getloadavg()[0]})
+                     "load": os.getloadavg()[0], "work": work})
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
 
     clock = time.perf_counter
@@ -96,7 +104,7 @@ def linear_comparison(level):
     perm = dof_permutation(system.pattern.shape, system.clamped)
     t_nd = clock() - t
     inverse = np.argsort(perm)
-    if available("cholmod"):
+    if available("cholmod") and "CHOLMOD" in methods:
         from cvxopt import cholmod, matrix, spmatrix
 
         U = sps.triu(H, format="coo")
@@ -115,13 +123,13 @@ def linear_comparison(level):
             t = clock()
             cholmod.solve(F, x)
             t_sol = clock() - t
-            nnz = len(cholmod.getfactor(F).V)
-            record(name, t_order, t_sym, t_fac, t_sol, nnz, np.array(x).ravel(),
-                   "" if p is not None else "AMD inside the symbolic analysis")
+            counts = np.diff(np.array(cholmod.getfactor(F).CCS[0]).ravel())  # entries per column of L
+            record(name, t_order, t_sym, t_fac, t_sol, counts.sum(), np.array(x).ravel(),
+                   "" if p is not None else "AMD inside the symbolic analysis", work=float(np.sum(counts.astype(float) ** 2)))
             del F
         cholmod.options.clear()
     Hc = H.tocsc()
-    for spec in ("MMD_AT_PLUS_A", "COLAMD", "nested dissection"):
+    for spec in ("MMD_AT_PLUS_A", "COLAMD", "nested dissection") if "SuperLU" in methods else ():
         if spec == "COLAMD" and level >= 5:
             continue  # 1.6x the fill and 2x the time of MMD at 2^-4; ~4 GB at 2^-5
         t = clock()
@@ -145,7 +153,7 @@ def linear_comparison(level):
         import qdldl
     except ImportError:
         qdldl = None
-    if qdldl is not None:
+    if qdldl is not None and "QDLDL" in methods:
         t = clock()
         q = qdldl.Solver(Hc)
         t_fac = clock() - t
@@ -155,7 +163,7 @@ def linear_comparison(level):
         record("QDLDL LDL^T, AMD", 0.0, 0.0, t_fac, t_sol, q.factors()[0].nnz + n, x,
                "AMD inside the factorization; benchmark only (not a dependency)")
         del q
-    if available("pardiso"):
+    if available("pardiso") and "PARDISO" in methods:
         import pypardiso
 
         ps = pypardiso.PyPardisoSolver(mtype=-2)
@@ -273,22 +281,24 @@ def report(machine_info, rates, linear, solves, loads):
         L.append(f"| {k} | {v['elements']} | {v['seconds']:.3f} | {v['per_second']:.3g} |")
     L += ["", "## Linear solvers and orderings on the same matrices (first Newton Hessian of the Miura bend recovery)",
           "", "| l | free dofs | nnz(H) | method | ordering s | symbolic s | factor s | solve s | factor entries "
-          "| residual | load | note |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| work sum c_j^2 | residual | load | note |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for lv in linear:
         for r in lv.get("rows", []):
             L.append(f"| 2^-{lv['level']} | {lv['free_dofs']} | {lv['nnz']} | {r['method']} | {r['ordering_s']:.3f} | "
                      f"{r['symbolic_s']:.3f} | {r['factor_s']:.2f} | {r['solve_s']:.3f} | {r['factor_nnz']:.3g} | "
+                     f"{'-' if r.get('work') is None else format(r['work'], '.3g')} | "
                      f"{r['residual']:.1e} | {r['load']:.1f} | {r['note']} |")
     L += ["", "## Newton to solution (Miura bend recovery, 1-cell strip clamped)", "",
-          "| l | vertices | free dofs | nnz(H) | solver | Newton s | its | derivatives s | linear s | rest s "
-          "| final grad | peak RSS MiB (setup / end) | load before / after |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| l | vertices | free dofs | nnz(H) | solver | Newton s | its | Hessian assemblies s | gradients s | linear s "
+          "| rest s | final grad | peak RSS MiB (setup / end) | load before / after |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     failed = [s for s in linear + solves if "failed" in s]
     solves = [s for s in solves if "failed" not in s]
     for s in solves:
         n, tm = s["newton"], s["newton"]["timings"]
         L.append(f"| 2^-{s['level']} | {s['vertices']} | {s['free_dofs']} | {s['nnz']} | {n['solver']} | "
-                 f"{n['seconds']:.1f} | {n['iterations']} | {tm['derivatives']:.1f} | {tm['linear']:.1f} | "
+                 f"{n['seconds']:.1f} | {n['iterations']} | {tm['derivatives']:.1f} | {tm.get('gradient_first', 0):.1f} | "
+                 f"{tm['linear']:.1f} | "
                  f"{tm['rest']:.1f} | {n['grad_norm']:.2e} | {n['peak_rss_setup_MiB']:.0f} / {n['peak_rss_MiB']:.0f} | "
                  f"{n['load_before']:.1f} / {n['load_after']:.1f} |")
     by_solver = {}
@@ -330,6 +340,8 @@ def main(argv=None):
     ap.add_argument("--lbfgs-levels", type=int, nargs="*", default=[3, 4], help="levels with the L-BFGS-B baseline")
     ap.add_argument("--superlu-levels", type=int, nargs="*", default=[3, 4],
                     help="levels where Newton also runs with SuperLU (MMD), the previous default")
+    ap.add_argument("--linear-methods", nargs="+", default=["CHOLMOD", "SuperLU", "QDLDL", "PARDISO"],
+                    help="libraries in the solver comparison")
     ap.add_argument("--solver", default="auto")
     ap.add_argument("--rate-level", type=int, default=5)
     ap.add_argument("--lbfgs-cap", type=float, default=120.0, help="seconds per level for the baseline (at least 10.5 x Newton)")
@@ -342,14 +354,14 @@ def main(argv=None):
         solve(args.solve, args.lbfgs_cap, args.solver, args.lbfgs)
         return 0
     if args.linear is not None:
-        linear_comparison(args.linear)
+        linear_comparison(args.linear, args.linear_methods)
         return 0
     load0 = os.getloadavg()[0]
     rates = {"level": args.rate_level, "rates": kernel_rates(args.rate_level)}
     print(json.dumps(rates), flush=True)
     linear = []
     for k in args.linear_levels:
-        linear.append(_run(["--linear", k]))
+        linear.append(_run(["--linear", k, "--linear-methods", *args.linear_methods]))
         print(json.dumps(linear[-1]), flush=True)
     solves = []
     runs = [(k, args.solver) for k in args.levels] + [(k, "superlu") for k in args.superlu_levels]

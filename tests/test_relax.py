@@ -377,3 +377,25 @@ def test_missing_optional_solver_is_named_and_auto_falls_back(monkeypatch):
     with pytest.raises(BarHingeError, match=r"needs the optional package cvxopt: pip install 'origami-sym\[cholmod\]'"):
         check_solver("cholmod")
     assert NewtonOptions().solver == "superlu-nd"
+
+
+def test_no_hessian_is_assembled_at_the_converged_point(small):
+    """After a full Newton step the cheap gradient is tested first: a solve of k iterations
+    assembles k Hessians (not k + 1); the reported gradient norm and energies are those of the
+    returned state."""
+    pattern, x, y, clamped = small
+    system = System(pattern, BarHingeModel(), clamped=clamped)
+    calls = {"derivatives": 0}
+    derivatives = system.derivatives
+
+    def counted(v):
+        calls["derivatives"] += 1
+        return derivatives(v)
+
+    system.derivatives = counted
+    y1, rep = newton(system, y)
+    assert rep.converged and rep.history[-2]["step"] == 1.0
+    assert calls["derivatives"] == rep.iterations
+    g = system.gradient(y1)[1][system.free]
+    assert np.linalg.norm(g) == pytest.approx(rep.grad_norm, rel=1e-12)
+    assert rep.energies == pytest.approx(system.energy(y1), rel=1e-14)

@@ -19,6 +19,11 @@ the free dofs; the clamped dofs keep their values.
   the starting point of this solve), floor = 64 eps |s_free|_2 with s the per-dof sum of the
   magnitudes of all element gradient contributions (the size of the gradient's own round-off),
   or Pi stagnating at round-off (|dPi| <= 64 eps |Pi|) once the gradient is within 1e3 x floor.
+* Cost: after an accepted full step (t = 1, the quadratic phase) the gradient is evaluated
+  first with the first-order kernels (``System.gradient``, ~10x cheaper than the Hessian), and
+  the Hessian is assembled only when the gradient test fails: the Hessian at the converged point
+  is never used. The round-off floor of that test is the previous iterate's (the scale is a sum
+  of element gradient magnitudes, continuous in y; it moves by the step's relative size).
 * Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
   decide; the full step is then accepted if it lowers |g| and raises Pi by at most that
   round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops.
@@ -66,7 +71,7 @@ class NewtonReport:
     solver: str = SOLVER
     seconds: float = 0.0
     reason: str = ""
-    timings: dict = field(default_factory=dict)  # seconds: derivatives (assembly), linear (solves), rest (line search)
+    timings: dict = field(default_factory=dict)  # seconds: derivatives (Hessian assembly), gradient_first, linear, rest
 
 
 class _Problem:
@@ -117,14 +122,21 @@ def newton(system, y0, forces=None, options=None, callback=None):
         system.energy(y.reshape(system.x.shape))  # raises the kernel's message
     history, mu, g_ref, reason = [], 0.0, None, "max_iter"
     converged = False
-    timings = {"derivatives": 0.0, "linear": 0.0}
+    timings = {"derivatives": 0.0, "gradient_first": 0.0, "linear": 0.0}
+    f_free = 0.0 if prob.f is None else prob.f[free]
+    full_step, floor = False, 0.0
     for it in range(opt.max_iter + 1):
         clock = time.perf_counter()
-        E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
-        timings["derivatives"] += time.perf_counter() - clock
-        g = g_full[free] - (0.0 if prob.f is None else prob.f[free])
-        gn = float(np.linalg.norm(g))
-        floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
+        if full_step:  # quadratic phase: the cheap gradient first (see the module docstring)
+            gn = float(np.linalg.norm(system.gradient(y.reshape(system.x.shape))[1][free] - f_free))
+            timings["gradient_first"] += time.perf_counter() - clock
+        if not full_step or (gn > max(opt.gtol * g_ref, floor) and it < opt.max_iter and system.n_free):
+            clock = time.perf_counter()
+            E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
+            timings["derivatives"] += time.perf_counter() - clock
+            g = g_full[free] - f_free
+            gn = float(np.linalg.norm(g))
+            floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
         if g_ref is None:
             g_ref = gn
         history.append({"iteration": it, "Pi": pi, "grad_norm": gn, "shift": mu})
@@ -145,20 +157,20 @@ def newton(system, y0, forces=None, options=None, callback=None):
             # full step is taken when it lowers the gradient norm without raising Pi beyond round-off
             trial = y.copy()
             trial[free] += dx
-            pi_t, _ = prob.potential(trial)
+            pi_t, E_t = prob.potential(trial)
             if np.isfinite(pi_t) and pi_t <= pi + ROUNDOFF * abs(pi):
                 g_t = system.gradient(trial.reshape(system.x.shape))[1][free] - (0.0 if prob.f is None else prob.f[free])
                 if np.linalg.norm(g_t) < gn:
                     history[-1]["step"] = 1.0
                     history[-1]["roundoff_step"] = True
-                    y, pi = trial, pi_t
+                    y, pi, E, full_step = trial, pi_t, E_t, False  # its gradient is known: no cheap test
                     continue
             converged, reason = gn <= 1e3 * floor, "round-off stagnation"
             break
         for _ in range(opt.max_backtracks):
             trial = y.copy()
             trial[free] += t * dx
-            pi_t, _ = prob.potential(trial)
+            pi_t, E_t = prob.potential(trial)
             if pi_t <= pi + opt.armijo * t * slope:
                 accepted = True
                 break
@@ -171,16 +183,15 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         history[-1]["step"] = t
         stagnated = abs(pi - pi_t) <= 64 * EPS * abs(pi)
-        y, pi = trial, pi_t
+        y, pi, E, full_step = trial, pi_t, E_t, t == 1.0
         if stagnated and gn <= 1e3 * floor:
-            E, g_full, _, scale = system.derivatives(y.reshape(system.x.shape))
-            gn = float(np.linalg.norm(g_full[free] - (0.0 if prob.f is None else prob.f[free])))
+            gn = float(np.linalg.norm(system.gradient(y.reshape(system.x.shape))[1][free] - f_free))
             converged, reason = True, "round-off stagnation"
             history.append({"iteration": it + 1, "Pi": pi, "grad_norm": gn, "shift": mu})
             break
     work = 0.0 if prob.f is None else float(prob.f @ (y - prob.y0))
     seconds = time.perf_counter() - t0
-    timings["rest"] = seconds - timings["derivatives"] - timings["linear"]
+    timings["rest"] = seconds - sum(timings.values())
     report = NewtonReport(converged, history[-1]["iteration"], gn, g_ref, floor, tuple(E), work, history,
                           solver=SOLVERS[opt.solver], seconds=seconds, reason=reason, timings=timings)
     return y.reshape(system.x.shape), report

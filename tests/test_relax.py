@@ -308,8 +308,8 @@ def test_nested_dissection_is_a_permutation_and_cuts_the_fill():
 
 
 def test_every_solver_gives_the_same_direction_as_superlu(small):
-    """(H + mu I) dx = -g by CHOLMOD (nested dissection), SuperLU on the nested-dissection order
-    and the default SuperLU agree with a dense LAPACK solve (numpy.linalg.solve) to 1e-9
+    """(H + mu I) dx = -g by CHOLMOD (AMD and nested dissection), SuperLU on the nested-dissection
+    order and the default SuperLU agree with a dense LAPACK solve (numpy.linalg.solve) to 1e-9
     relative, at a shift that makes the matrix positive definite (checked by its eigenvalues)."""
     from origami_sym.equilibrium.linear import Factorization, available, dof_permutation
 
@@ -322,7 +322,7 @@ def test_every_solver_gives_the_same_direction_as_superlu(small):
     mu = 0.0 if lam[0] > 1e-6 * lam[-1] else 1e-3 * lam[-1] - lam[0]
     reference = np.linalg.solve(D + mu * np.eye(len(D)), g)
     perm = dof_permutation(pattern.shape, system.clamped)
-    solvers = ["cholmod", "superlu-nd", "superlu"] + (["pardiso"] if available("pardiso") else [])
+    solvers = ["cholmod", "cholmod-nd", "superlu-nd", "superlu"] + (["pardiso"] if available("pardiso") else [])
     for solver in solvers:
         f = Factorization(solver, perm)
         for _ in range(2):  # the second call reuses the symbolic analysis
@@ -339,7 +339,7 @@ def test_cholmod_refuses_an_indefinite_matrix(small):
     system = System(pattern, BarHingeModel(), clamped=clamped)
     _, g_full, H, _ = system.derivatives(y)
     lam = np.linalg.eigvalsh(H.toarray())
-    f = Factorization("cholmod", dof_permutation(pattern.shape, system.clamped))
+    f = Factorization("cholmod-nd", dof_permutation(pattern.shape, system.clamped))
     with pytest.raises(ArithmeticError):
         f.solve(H, -0.5 * (lam[0] + lam[1]) if lam[0] > 0 else 0.0, g_full[system.free])
     shift = max(0.0, -lam[0]) + 1e-3 * lam[-1]
@@ -360,7 +360,7 @@ def test_newton_with_cholmod_reaches_the_superlu_state(small):
     y1, rep1 = newton(system, y0, options=opt)
     y2, rep2 = newton(system, y0, options=NewtonOptions(solver="superlu"))
     assert rep1.converged and rep2.converged
-    assert "CHOLMOD" in rep1.solver and "nested dissection" in rep1.solver and "MMD" in rep2.solver
+    assert "CHOLMOD" in rep1.solver and "AMD" in rep1.solver and "MMD" in rep2.solver
     assert max(h["shift"] for h in rep1.history) > 0
     np.testing.assert_allclose(y1, y2, atol=1e-9)
     assert abs(sum(rep1.energies) - sum(rep2.energies)) <= 1e-12 * abs(sum(rep2.energies))

@@ -33,9 +33,11 @@ def add_parser(sub):
     add_hessian(p)
     p.add_argument("--gtol", type=float, default=1e-10,
                    help="gradient tolerance relative to the initial gradient (default: %(default)s)")
-    p.add_argument("--solver", choices=("auto", "cholmod", "superlu-nd", "superlu", "pardiso"), default="auto",
-                   help="sparse direct solver of the Newton steps: auto = cholmod (CHOLMOD, optional extra "
+    p.add_argument("--solver", choices=("auto", "cholmod", "cholmod-nd", "superlu-nd", "superlu", "pardiso"),
+                   default="auto",
+                   help="sparse direct solver of the Newton steps: auto = cholmod (CHOLMOD with AMD, optional extra "
                         "origami-sym[cholmod]) when installed, else superlu-nd (SuperLU, nested dissection); "
+                        "cholmod-nd: CHOLMOD with the lattice nested dissection; "
                         "superlu: SuperLU's own MMD order; pardiso: optional extra origami-sym[pardiso] (default: %(default)s)")
     add_json(p)
     p.add_argument("--out", default=None, metavar="DIR",

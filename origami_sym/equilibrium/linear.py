@@ -12,7 +12,9 @@ entries and O(n^1.5) factorization work on a 2D grid of n vertices).
 Solvers (the key is ``NewtonOptions.solver``):
 
 * ``"cholmod"``: CHOLMOD's supernodal Cholesky (SuiteSparse, bundled by the ``cvxopt`` wheel;
-  optional extra ``origami-sym[cholmod]``) with the nested-dissection permutation; the symbolic
+  optional extra ``origami-sym[cholmod]``) with CHOLMOD's own AMD ordering (measured faster than
+  the nested dissection up to 2^-6 on this machine, benchmarks/RELAX.md); ``"cholmod-nd"``: the
+  same with the nested-dissection permutation (less factorization work from 2^-5 on). The symbolic
   analysis is done once per pattern and reused for every shift and iteration. It factors only
   positive definite matrices: an indefinite H + mu I raises, and Newton's shift loop grows mu.
 * ``"superlu-nd"``: SciPy's SuperLU on the symmetrically permuted matrix P A P^T (nested
@@ -34,12 +36,14 @@ SEPARATOR_WIDTH = 2  # lattice lines per separator: the Hessian couples vertices
 LEAF = 4  # boxes with no side longer than this are ordered row by row
 
 SOLVERS = {
-    "cholmod": "CHOLMOD supernodal Cholesky (SuiteSparse via cvxopt), lattice nested dissection",
+    "cholmod": "CHOLMOD supernodal Cholesky (SuiteSparse via cvxopt), AMD ordering",
+    "cholmod-nd": "CHOLMOD supernodal Cholesky (SuiteSparse via cvxopt), lattice nested dissection",
     "superlu-nd": "scipy.sparse.linalg.splu (SuperLU), lattice nested dissection, symmetric mode",
     "superlu": "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)",
     "pardiso": "pypardiso (Intel MKL PARDISO, its own METIS ordering; optional extra origami-sym[pardiso])",
 }
-EXTRAS = {"cholmod": ("cvxopt", "cholmod"), "pardiso": ("pypardiso", "pardiso")}
+EXTRAS = {"cholmod": ("cvxopt", "cholmod"), "cholmod-nd": ("cvxopt", "cholmod"), "pardiso": ("pypardiso", "pardiso")}
+NEEDS_ORDERING = ("cholmod-nd", "superlu-nd")  # solvers that take the nested-dissection permutation
 
 
 def available(solver):
@@ -123,16 +127,16 @@ class Factorization:
 
     def __init__(self, solver, perm=None):
         check_solver(solver)
-        self.solver, self.perm = solver, perm
+        self.solver, self.perm = solver, perm if solver in NEEDS_ORDERING else None
         self._symbolic = None
-        if solver in ("cholmod", "superlu-nd") and perm is None:
+        if solver in NEEDS_ORDERING and perm is None:
             raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
-        if perm is not None:
+        if self.perm is not None:
             self._inverse = np.empty_like(perm)
             self._inverse[perm] = np.arange(perm.size)
 
     def solve(self, H, mu, b):
-        if self.solver == "cholmod":
+        if self.solver in ("cholmod", "cholmod-nd"):
             return self._cholmod(H, mu, b)
         A = H + mu * sps.identity(H.shape[0], format="csr") if mu else H
         if self.solver == "superlu-nd":
@@ -179,10 +183,12 @@ class Factorization:
         A = self._A
         A.V = matrix(values)  # same pattern, column-major order: new values without a rebuild
         saved = dict(cholmod.options)
-        cholmod.options.update(supernodal=2, nmethods=1)  # supernodal LL^T; exactly our ordering
+        # supernodal LL^T; nmethods 1: exactly the given order, 0: CHOLMOD's default (AMD; no METIS in cvxopt)
+        cholmod.options.update(supernodal=2, nmethods=0 if self.perm is None else 1)
         try:
             if self._symbolic is None:
-                self._symbolic = cholmod.symbolic(A, p=matrix(self.perm.astype(np.int64)), uplo="U")
+                self._symbolic = (cholmod.symbolic(A, uplo="U") if self.perm is None else
+                                  cholmod.symbolic(A, p=matrix(self.perm.astype(np.int64)), uplo="U"))
             cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
             x = matrix(np.asarray(b, dtype=float).reshape(-1, 1))
             cholmod.solve(self._symbolic, x)
@@ -192,5 +198,5 @@ class Factorization:
         return np.array(x).reshape(-1)
 
 
-__all__ = ["SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
+__all__ = ["NEEDS_ORDERING", "SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
            "nested_dissection"]

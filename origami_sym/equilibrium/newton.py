@@ -4,8 +4,8 @@ Minimizes Pi(y) = E_tot(y) - f.y (eq:TotalBarHingeEnergy plus the work of dead l
 the free dofs; the clamped dofs keep their values.
 
 * Direction: solve (H + mu I) dx = -g with a sparse direct solver (:mod:`.linear`; the default
-  ``"auto"`` is CHOLMOD's supernodal Cholesky with the lattice nested-dissection ordering when
-  cvxopt is installed, else SciPy's SuperLU with the same ordering; the choice is measured in
+  ``"auto"`` is CHOLMOD's supernodal Cholesky with its AMD ordering when cvxopt is installed,
+  else SciPy's SuperLU with the lattice nested-dissection ordering; the choice is measured in
   benchmarks/RELAX.md). The ordering and CHOLMOD's symbolic analysis are computed once per solve
   (the pattern is fixed) and reused for every iteration and shift. Indefinite Hessians
   (buckling, saddles of the initial guess) are handled by a shift: mu starts at 0 (or a tenth of
@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.equilibrium.linear import SOLVERS, Factorization, check_solver, default_solver, dof_permutation
+from origami_sym.equilibrium.linear import NEEDS_ORDERING, SOLVERS, Factorization, check_solver, default_solver, dof_permutation
 from origami_sym.errors import BarHingeError
 
 EPS = np.finfo(float).eps
@@ -115,7 +115,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
         raise BarHingeError("initial vertex positions contain non-finite values")
     prob = _Problem(system, forces, y)
     free = system.free
-    perm = dof_permutation(system.pattern.shape, system.clamped) if opt.solver in ("cholmod", "superlu-nd") else None
+    perm = dof_permutation(system.pattern.shape, system.clamped) if opt.solver in NEEDS_ORDERING else None
     factorization = Factorization(opt.solver, perm)
     pi, E = prob.potential(y)
     if not np.isfinite(pi):

@@ -136,7 +136,8 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     "both" (eq:foldBarHinge as printed) or "each" (see :mod:`origami_sym.equilibrium.assembly`);
     ``out``: directory for reference/initial/relaxed FOLD files, table.md, table.json, plots.
     ``solver``: "auto" (default: CHOLMOD when cvxopt is installed, else SuperLU with nested
-    dissection), "cholmod", "superlu-nd", "superlu" or "pardiso" (see :mod:`origami_sym.equilibrium.linear`).
+    dissection), "cholmod", "cholmod-nd", "superlu-nd", "superlu" or "pardiso" (see
+    :mod:`origami_sym.equilibrium.linear`).
     ``keep=True`` keeps the vertex arrays under ``levels[k]["arrays"]`` (not JSON)."""
     from origami_sym.designs.hessian import parse_hessian
     from origami_sym.equilibrium.assembly import CONVENTIONS

@@ -3,18 +3,27 @@
 Minimizes Pi(y) = E_tot(y) - f.y (eq:TotalBarHingeEnergy plus the work of dead loads f) over
 the free dofs; the clamped dofs keep their values.
 
-* Direction: solve (H + mu I) dx = -g with SciPy's SuperLU (``scipy.sparse.linalg.splu``,
-  ordering MMD_AT_PLUS_A for the symmetric pattern). Indefinite Hessians (buckling, saddles of
-  the initial guess) are handled by a shift: mu starts at 0 (or a tenth of the last accepted
-  shift); while the factorization fails or dx is not a descent direction
-  (g.dx >= -1e-12 |g| |dx|), mu grows by 10x from 1e-8 mean|diag H|. A factorization of an
-  indefinite matrix can still give a descent direction; the line search keeps it safe.
+* Direction: solve (H + mu I) dx = -g with a sparse direct solver (:mod:`.linear`; the default
+  ``"auto"`` is CHOLMOD's supernodal Cholesky with its AMD ordering when cvxopt is installed,
+  else SciPy's SuperLU with the lattice nested-dissection ordering; the choice is measured in
+  benchmarks/RELAX.md). The ordering and CHOLMOD's symbolic analysis are computed once per solve
+  (the pattern is fixed) and reused for every iteration and shift. Indefinite Hessians
+  (buckling, saddles of the initial guess) are handled by a shift: mu starts at 0 (or a tenth of
+  the last accepted shift); while the factorization fails (singular; not positive definite for
+  Cholesky) or dx is not a descent direction (g.dx >= -1e-12 |g| |dx|), mu grows by 10x from
+  1e-8 mean|diag H|. An LU factorization of an indefinite matrix can still give a descent
+  direction; the line search keeps it safe.
 * Step: Armijo backtracking (c = 1e-4, halving) on Pi; a trial point outside the kernels'
   domain (degenerate panel, angle at +-pi) counts as Pi = +inf. Every accepted step lowers Pi.
 * Convergence: |g_free|_2 <= max(gtol g_ref, floor), g_ref = |g_free(y0)|_2 (the gradient of
   the starting point of this solve), floor = 64 eps |s_free|_2 with s the per-dof sum of the
   magnitudes of all element gradient contributions (the size of the gradient's own round-off),
   or Pi stagnating at round-off (|dPi| <= 64 eps |Pi|) once the gradient is within 1e3 x floor.
+* Cost: after an accepted full step (t = 1, the quadratic phase) the gradient is evaluated
+  first with the first-order kernels (``System.gradient``, ~10x cheaper than the Hessian), and
+  the Hessian is assembled only when the gradient test fails: the Hessian at the converged point
+  is never used. The round-off floor of that test is the previous iterate's (the scale is a sum
+  of element gradient magnitudes, continuous in y; it moves by the step's relative size).
 * Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
   decide; the full step is then accepted if it lowers |g| and raises Pi by at most that
   round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops.
@@ -26,16 +35,13 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sps
-import scipy.sparse.linalg as spla
 
+from origami_sym.equilibrium.linear import NEEDS_ORDERING, SOLVERS, Factorization, check_solver, default_solver, dof_permutation
 from origami_sym.errors import BarHingeError
 
-SOLVERS = {"superlu": "scipy.sparse.linalg.splu (SuperLU, MMD_AT_PLUS_A)",
-           "pardiso": "pypardiso (Intel MKL PARDISO; optional extra origami-sym[pardiso])"}
 EPS = np.finfo(float).eps
 ROUNDOFF = 1e3 * EPS  # relative size of the round-off of Pi (a sum of many element energies)
-SOLVER = SOLVERS["superlu"]
+SOLVER = SOLVERS["superlu"]  # the always-available fallback
 
 
 @dataclass
@@ -44,17 +50,12 @@ class NewtonOptions:
     max_iter: int = 60
     armijo: float = 1e-4
     max_backtracks: int = 40
-    solver: str = "superlu"  # or "pardiso" (pypardiso, optional)
+    solver: str = "auto"  # "auto" (resolved here: see linear.default_solver) or a key of linear.SOLVERS
 
     def __post_init__(self):
-        if self.solver not in SOLVERS:
-            raise BarHingeError(f"unknown linear solver {self.solver!r}; choose one of {', '.join(SOLVERS)}")
-        if self.solver == "pardiso":
-            try:
-                import pypardiso  # noqa: F401
-            except ImportError as exc:
-                raise BarHingeError("solver 'pardiso' needs the optional package pypardiso: "
-                                    "pip install 'origami-sym[pardiso]'") from exc
+        if self.solver == "auto":
+            self.solver = default_solver()
+        check_solver(self.solver)
 
 
 @dataclass
@@ -70,6 +71,7 @@ class NewtonReport:
     solver: str = SOLVER
     seconds: float = 0.0
     reason: str = ""
+    timings: dict = field(default_factory=dict)  # seconds: derivatives (Hessian assembly), gradient_first, linear, rest
 
 
 class _Problem:
@@ -87,30 +89,17 @@ class _Problem:
         return sum(E) - work, E
 
 
-def _solve_pardiso(A, g):
-    import pypardiso
-
-    solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite (Bunch-Kaufman pivoting)
-    return -solver.solve(sps.triu(A, format="csr"), g)
-
-
-def _direction(H, g, mu_start, solver="superlu"):
+def _direction(H, g, mu_start, factorization):
     diag = np.abs(H.diagonal())
     dscale = float(np.mean(diag)) if diag.size else 1.0
     mu = mu_start
-    eye = sps.identity(H.shape[0], format="csc")
-    Hc = H.tocsc()
     for _ in range(40):
         try:
-            A = Hc + mu * eye if mu else Hc
-            if solver == "pardiso":
-                dx = _solve_pardiso(A, g)
-            else:
-                dx = -spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(g)
+            dx = -factorization.solve(H, mu, g)
             gd = float(g @ dx)
             if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
                 return dx, mu
-        except (RuntimeError, ValueError):  # exactly singular factor (SuperLU) / PARDISO error
+        except ArithmeticError:  # singular, or not positive definite (Cholesky)
             pass
         mu = max(10 * mu, 1e-8 * dscale)
     raise BarHingeError("Newton: no descent direction even with a large shift (the Hessian is not finite?)")
@@ -126,16 +115,28 @@ def newton(system, y0, forces=None, options=None, callback=None):
         raise BarHingeError("initial vertex positions contain non-finite values")
     prob = _Problem(system, forces, y)
     free = system.free
+    perm = dof_permutation(system.pattern.shape, system.clamped) if opt.solver in NEEDS_ORDERING else None
+    factorization = Factorization(opt.solver, perm)
     pi, E = prob.potential(y)
     if not np.isfinite(pi):
         system.energy(y.reshape(system.x.shape))  # raises the kernel's message
     history, mu, g_ref, reason = [], 0.0, None, "max_iter"
     converged = False
+    timings = {"derivatives": 0.0, "gradient_first": 0.0, "linear": 0.0}
+    f_free = 0.0 if prob.f is None else prob.f[free]
+    full_step, floor = False, 0.0
     for it in range(opt.max_iter + 1):
-        E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
-        g = g_full[free] - (0.0 if prob.f is None else prob.f[free])
-        gn = float(np.linalg.norm(g))
-        floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
+        clock = time.perf_counter()
+        if full_step:  # quadratic phase: the cheap gradient first (see the module docstring)
+            gn = float(np.linalg.norm(system.gradient(y.reshape(system.x.shape))[1][free] - f_free))
+            timings["gradient_first"] += time.perf_counter() - clock
+        if not full_step or (gn > max(opt.gtol * g_ref, floor) and it < opt.max_iter and system.n_free):
+            clock = time.perf_counter()
+            E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
+            timings["derivatives"] += time.perf_counter() - clock
+            g = g_full[free] - f_free
+            gn = float(np.linalg.norm(g))
+            floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
         if g_ref is None:
             g_ref = gn
         history.append({"iteration": it, "Pi": pi, "grad_norm": gn, "shift": mu})
@@ -146,7 +147,9 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         if it == opt.max_iter:
             break
-        dx, mu = _direction(H, g, mu / 10, opt.solver)
+        clock = time.perf_counter()
+        dx, mu = _direction(H, g, mu / 10, factorization)
+        timings["linear"] += time.perf_counter() - clock
         slope = float(g @ dx)
         t, accepted = 1.0, False
         if -slope <= ROUNDOFF * abs(pi):
@@ -154,20 +157,20 @@ def newton(system, y0, forces=None, options=None, callback=None):
             # full step is taken when it lowers the gradient norm without raising Pi beyond round-off
             trial = y.copy()
             trial[free] += dx
-            pi_t, _ = prob.potential(trial)
+            pi_t, E_t = prob.potential(trial)
             if np.isfinite(pi_t) and pi_t <= pi + ROUNDOFF * abs(pi):
                 g_t = system.gradient(trial.reshape(system.x.shape))[1][free] - (0.0 if prob.f is None else prob.f[free])
                 if np.linalg.norm(g_t) < gn:
                     history[-1]["step"] = 1.0
                     history[-1]["roundoff_step"] = True
-                    y, pi = trial, pi_t
+                    y, pi, E, full_step = trial, pi_t, E_t, False  # its gradient is known: no cheap test
                     continue
             converged, reason = gn <= 1e3 * floor, "round-off stagnation"
             break
         for _ in range(opt.max_backtracks):
             trial = y.copy()
             trial[free] += t * dx
-            pi_t, _ = prob.potential(trial)
+            pi_t, E_t = prob.potential(trial)
             if pi_t <= pi + opt.armijo * t * slope:
                 accepted = True
                 break
@@ -180,16 +183,17 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         history[-1]["step"] = t
         stagnated = abs(pi - pi_t) <= 64 * EPS * abs(pi)
-        y, pi = trial, pi_t
+        y, pi, E, full_step = trial, pi_t, E_t, t == 1.0
         if stagnated and gn <= 1e3 * floor:
-            E, g_full, _, scale = system.derivatives(y.reshape(system.x.shape))
-            gn = float(np.linalg.norm(g_full[free] - (0.0 if prob.f is None else prob.f[free])))
+            gn = float(np.linalg.norm(system.gradient(y.reshape(system.x.shape))[1][free] - f_free))
             converged, reason = True, "round-off stagnation"
             history.append({"iteration": it + 1, "Pi": pi, "grad_norm": gn, "shift": mu})
             break
     work = 0.0 if prob.f is None else float(prob.f @ (y - prob.y0))
+    seconds = time.perf_counter() - t0
+    timings["rest"] = seconds - sum(timings.values())
     report = NewtonReport(converged, history[-1]["iteration"], gn, g_ref, floor, tuple(E), work, history,
-                          solver=SOLVERS[opt.solver], seconds=time.perf_counter() - t0, reason=reason)
+                          solver=SOLVERS[opt.solver], seconds=seconds, reason=reason, timings=timings)
     return y.reshape(system.x.shape), report
 
 

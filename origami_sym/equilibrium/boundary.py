@@ -7,7 +7,14 @@ index r = i + 1, c = j + 1 for the labels (i, j) of Fig:oridom; i runs along u0,
   vertex rows 2m .. 2m + 2, so the strip is the rows/columns within 2k of the border);
 * ``side(pattern, name, k)``: one side - ``"left"`` (i minimal), ``"right"`` (i maximal),
   ``"bottom"`` (j minimal), ``"top"`` (j maximal); k = 0 is the outermost vertex row only;
-* ``indices(pattern, ij)``: explicit (i, j) labels.
+* ``indices(pattern, ij)``: explicit (i, j) labels;
+* ``centre_pins(pattern)``: three corners of the central panel - the smallest non-collinear
+  clamp set, for force-loaded scenes (e.g. end moments) whose only constraint is to remove the
+  six rigid motions (the three pinned vertices also keep the three lengths of their triangle,
+  which the stiff panel nearly keeps anyway).
+
+Loads: ``point_force`` and ``distributed_force`` (dead loads), and ``couple_forces`` - a pure
+couple (zero resultant force, moment M about the set's centroid) spread over a vertex set.
 
 A :class:`Motion` moves a clamped set rigidly: p -> R(axis, angle) (p - centre) + centre +
 translation, scaled by the load factor s in [0, 1] (angle s phi, translation s t), so load
@@ -68,6 +75,27 @@ def indices(pattern, ij):
         raise SceneError(f"vertex (i, j) = {tuple(ij[bad][0])} is not in the pattern "
                          f"(i in -1..{n1 - 2}, j in -1..{n2 - 2})")
     mask[r, c] = True
+    return mask
+
+
+def centre_pins(pattern):
+    """Vertices (i, j), (i+1, j), (i, j+1) of the panel whose lower-left corner is the middle
+    vertex of the pattern (array index (M, N))."""
+    mask = np.zeros(pattern.shape, bool)
+    r, c = pattern.M, pattern.N
+    mask[r, c] = mask[r + 1, c] = mask[r, c + 1] = True
+    return mask
+
+
+def loose_corner(pattern):
+    """The vertex (i, j) = (2M - 1, 2N - 1): the top-right corner belongs to one panel only, as its
+    corner (i + 1, j + 1), which enters eq:PanelStrain through the diagonal strain eps_3 alone (the
+    two sides ending there are edges of panels outside the pattern). At a flat panel its in-plane
+    motion normal to that diagonal has zero stiffness to first order (an exact zero eigenvalue of
+    the Hessian at the reference state), so a force on it has no linear response - Newton then
+    meets a singular direction with a nonzero right-hand side. Returned as a mask."""
+    mask = np.zeros(pattern.shape, bool)
+    mask[-1, -1] = True
     return mask
 
 
@@ -147,5 +175,31 @@ def distributed_force(pattern, density, mask=None):
     return A[..., None] * q
 
 
-__all__ = ["Clamp", "Motion", "SIDES", "check_pins_rigid_motions", "distributed_force", "indices",
-           "point_force", "side", "strip", "vertex_areas"]
+def couple_forces(y, mask, moment):
+    """Dead forces on the vertices of ``mask`` (positions ``y``, pattern.shape + (3,)) with zero
+    resultant and moment ``moment`` (3,) about their centroid: f_k = w x r_k, r_k = y_k - centroid,
+    with J w = moment, J = sum_k (|r_k|^2 I - r_k r_k^T) - the least-squares forces (smallest
+    sum |f_k|^2) with that resultant and moment, i.e. the force field of a rigid rotation rate.
+    Refuses a set that cannot carry the moment (fewer than two vertices, or collinear vertices
+    and a moment with a component along their line); returns the (n1, n2, 3) force array."""
+    M = _finite("moment", moment, (3,))
+    mask = np.asarray(mask, dtype=bool)
+    pts = np.asarray(y, dtype=float)[mask]
+    out = np.zeros(mask.shape + (3,))
+    if len(pts) < 2:
+        raise SceneError(f"a couple needs at least two vertices to act on, the set has {len(pts)}")
+    r = pts - pts.mean(axis=0)
+    J = np.sum(r * r) * np.eye(3) - r.T @ r
+    evals, evecs = np.linalg.eigh(J)
+    scale = evals[-1]
+    weak = evals <= 1e-12 * scale
+    if np.any(weak) and np.any(np.abs(evecs[:, weak].T @ M) > 1e-12 * max(np.linalg.norm(M), 1e-300)):
+        raise SceneError("the vertex set of a couple is collinear: it cannot carry a moment about its own line")
+    inv = np.where(weak, 0.0, 1.0 / np.where(weak, 1.0, evals))
+    w = evecs @ (inv * (evecs.T @ M))
+    out[mask] = np.cross(w, r)
+    return out
+
+
+__all__ = ["Clamp", "Motion", "SIDES", "centre_pins", "check_pins_rigid_motions", "couple_forces",
+           "distributed_force", "indices", "loose_corner", "point_force", "side", "strip", "vertex_areas"]

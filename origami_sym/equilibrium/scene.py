@@ -18,8 +18,9 @@ A scene file (TOML, parsed with tomllib, nothing evaluated)::
     load_steps = 8              # optional
     [model]                     # optional: alpha_s, alpha_f, bending_hessian = [H11, H12, H22],
     alpha_s = -3.0              #           fold_convention = "both" | "each"
-    [[clamp]]                   # one or more; exactly one of side / strip / indices
-    side = "left"               # left | right | bottom | top
+    [[clamp]]                   # one or more; exactly one of side / strip / indices / centre
+    side = "left"               # left | right | bottom | top; centre = true: three corners of the
+                                # central panel (only removes the rigid motions, for force loads)
     cells = 1                   # width in cells (0 = outermost vertex row)
     [clamp.rotate]              # optional rigid motion of this set
     axis = [0, 1, 0]
@@ -30,6 +31,12 @@ A scene file (TOML, parsed with tomllib, nothing evaluated)::
     [[force]]                   # optional; exactly one of vector (point force on each vertex of
     side = "top"                # the set) / density (per unit reference area); set: side, indices
     vector = [0, 0, -1e-3]      # or all = true
+    [[moment]]                  # optional; a pure couple spread over a vertex set (side or indices,
+    side = "right"              # cells as for clamps): dead forces with zero resultant and this
+    cells = 1                   # moment about the set's centroid (boundary.couple_forces; the
+                                # loose top-right corner, boundary.loose_corner, takes no share);
+    about = "v0"                # exactly one of vector = [Mx, My, Mz] or about = u0 | v0 | normal
+    magnitude = 0.05            # (unit vectors of the lattice axes and their normal) with magnitude
 
 Every table is checked for unknown keys, every number for finiteness; a clamp set that leaves a
 rigid motion free is refused when the scene is built (:func:`check_pins_rigid_motions`).
@@ -66,6 +73,7 @@ class ScenePlan:
     clamp_specs: list = field(default_factory=list)
     force_specs: list = field(default_factory=list)
     load_steps: int | None = None
+    moment_specs: list = field(default_factory=list)
 
     def build(self, pattern, y0):
         if self.kind == "bend":
@@ -77,6 +85,9 @@ class ScenePlan:
         forces = None
         for k, s in enumerate(self.force_specs):
             f = _force_from_spec(pattern, s, k)
+            forces = f if forces is None else forces + f
+        for k, s in enumerate(self.moment_specs):
+            f = _moment_from_spec(pattern, y0, s, k)
             forces = f if forces is None else forces + f
         bc.check_pins_rigid_motions(y0, bc_mask(clamps, pattern))
         return clamps, forces
@@ -144,12 +155,14 @@ def twist(angle):
 
 
 # -- scene files --------------------------------------------------------------------------------
-TOP_KEYS = {"design", "levels", "cells", "load_steps", "model", "clamp", "force"}
+TOP_KEYS = {"design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
 MODEL_KEYS = {"alpha_s", "alpha_f", "bending_hessian", "fold_convention"}
-CLAMP_KEYS = {"side", "strip", "indices", "cells", "rotate", "translate"}
+CLAMP_KEYS = {"side", "strip", "indices", "centre", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
 TRANSLATE_KEYS = {"vector"}
 FORCE_KEYS = {"side", "indices", "all", "cells", "vector", "density"}
+MOMENT_KEYS = {"side", "indices", "cells", "vector", "about", "magnitude"}
+MOMENT_AXES = ("u0", "v0", "normal")
 
 
 # the scene-file validators, shared with the plate's scenes (which raise PlateError)
@@ -190,16 +203,16 @@ def _vertex_set(pattern, spec, where, choices):
         return bc.side(pattern, spec["side"], width)
     if k == "strip":
         return bc.strip(pattern, _count(spec["strip"], f"{where}.strip", 1))
-    if k == "all":
-        if spec["all"] is not True:
-            raise SceneError(f"{where}.all must be true when given")
-        return np.ones(pattern.shape, bool)
+    if k in ("all", "centre"):
+        if spec[k] is not True:
+            raise SceneError(f"{where}.{k} must be true when given")
+        return np.ones(pattern.shape, bool) if k == "all" else bc.centre_pins(pattern)
     return bc.indices(pattern, spec["indices"])
 
 
 def _clamp_from_spec(pattern, y0, spec, k):
     where = f"clamp[{k}]"
-    mask = _vertex_set(pattern, spec, where, ("side", "strip", "indices"))
+    mask = _vertex_set(pattern, spec, where, ("side", "strip", "indices", "centre"))
     motion = None
     if "rotate" in spec or "translate" in spec:
         rot, tr = spec.get("rotate", {}), spec.get("translate", {})
@@ -223,6 +236,40 @@ def _force_from_spec(pattern, spec, k):
     if "vector" in spec:
         return bc.point_force(pattern, mask, vector3(spec["vector"], f"{where}.vector"))
     return bc.distributed_force(pattern, vector3(spec["density"], f"{where}.density"), mask)
+
+
+def _check_moment(spec, where):
+    """A [[moment]] table's numbers: ``vector`` (global frame), or ``magnitude`` about a lattice axis."""
+    check_keys(spec, MOMENT_KEYS, where)
+    if "side" in spec and spec["side"] not in bc.SIDES:
+        raise SceneError(f"unknown side {spec['side']!r} in {where}; sides are {', '.join(bc.SIDES)}")
+    if ("vector" in spec) == ("about" in spec or "magnitude" in spec):
+        raise SceneError(f"{where} needs either vector = [Mx, My, Mz] or about = u0 | v0 | normal with magnitude")
+    if "vector" in spec:
+        return vector3(spec["vector"], f"{where}.vector")
+    if spec.get("about") not in MOMENT_AXES:
+        raise SceneError(f"{where}.about must be one of {', '.join(MOMENT_AXES)}, got {spec.get('about')!r}")
+    if "magnitude" not in spec:
+        raise SceneError(f"{where} needs a magnitude with about = {spec['about']}")
+    return finite_number(spec["magnitude"], f"{where}.magnitude")
+
+
+def _moment_vector(pattern, spec, where):
+    """The moment vector; about = u0, v0: unit vectors of the projected lattice vectors, normal: their
+    unit normal."""
+    m = _check_moment(spec, where)
+    if "vector" in spec:
+        return m
+    u, v = lattice_axes(pattern)
+    n = _unit(np.cross(u, v))
+    return m * {"u0": u, "v0": v, "normal": n}[spec["about"]]
+
+
+def _moment_from_spec(pattern, y0, spec, k):
+    where = f"moment[{k}]"
+    # the loose corner (boundary.loose_corner) takes no share: a force on it has no linear response
+    mask = _vertex_set(pattern, spec, where, ("side", "indices")) & ~bc.loose_corner(pattern)
+    return bc.couple_forces(y0, mask, _moment_vector(pattern, spec, where))
 
 
 def load_scene_file(path):
@@ -273,10 +320,11 @@ def load_scene_file(path):
             raise SceneError(f"unknown side {c['side']!r} in clamp[{k}]; sides are {', '.join(bc.SIDES)}")
     if not isinstance(forces, list):
         raise SceneError("force must be an array of tables ([[force]])")
-    for k, f in enumerate(forces):
-        check_keys(f, FORCE_KEYS, f"force[{k}]")
-        if "side" in f and f["side"] not in bc.SIDES:
-            raise SceneError(f"unknown side {f['side']!r} in force[{k}]; sides are {', '.join(bc.SIDES)}")
+    moments = data.get("moment", [])
+    if not isinstance(moments, list):
+        raise SceneError("moment must be an array of tables ([[moment]])")
+    for k, m in enumerate(moments):
+        _check_moment(m, f"moment[{k}]")
     steps = data.get("load_steps")
     if steps is not None:
         steps = _count(steps, "load_steps", 1)
@@ -293,7 +341,7 @@ def load_scene_file(path):
         for name in ("vector", "density"):
             if name in f:
                 vector3(f[name], f"force[{k}].{name}")
-    return ScenePlan("file", 0.0, clamps, forces, steps), settings
+    return ScenePlan("file", 0.0, clamps, forces, steps, moments), settings
 
 
 __all__ = ["ScenePlan", "bend", "lattice_axes", "load_scene_file", "twist"]

@@ -147,3 +147,25 @@ def test_bad_moment_sets_and_free_rigid_motions_are_refused(tmp_path):
             "magnitude = 1e-3\n")
     with pytest.raises(SceneError, match="collinear"):
         run_relax("miura()", scene=_scene(tmp_path, body, "c.toml"), levels=[2])
+
+
+def test_effective_surface_of_a_paraboloid_graph():
+    """The reference pattern lifted by z += (a x^2 + b y^2) / 2 (Miura: u0 along e1, v0 along e2):
+    the cell averages lie on the same paraboloid up to a constant shift, so the normal curvatures
+    along u0, v0 are a and b and K = a b, up to the slope factors (1 + |grad f|^2)^(-3/2) <= 1 %
+    here; closed form, independent of the relaxation."""
+    from origami_sym.equilibrium.surface import effective_surface
+
+    a, b = 0.02, -0.03
+    pattern = pattern_for(parse_design("miura()"), 0.25, 9, 9)
+    x = pattern.reference()
+    c = x.reshape(-1, 3).mean(axis=0)
+    y = x.copy()
+    y[..., 2] += 0.5 * (a * (x[..., 0] - c[0]) ** 2 + b * (x[..., 1] - c[1]) ** 2)
+    s = effective_surface(pattern, x, y)
+    assert s["gauss_curvature_fraction_negative"] == 1.0
+    assert s["k_u_median"] == pytest.approx(a, rel=2e-2)
+    assert s["k_v_median"] == pytest.approx(b, rel=2e-2)
+    assert s["gauss_curvature_median"] == pytest.approx(a * b, rel=4e-2)
+    assert s["principal_curvatures_median"] == pytest.approx([b, a], rel=2e-2)
+    assert s["out_of_plane_ratio_median"] == pytest.approx(-b / a, rel=2e-2)

@@ -12,7 +12,10 @@ Poisson effect: the stretches of Y along the lattice directions relative to the 
 eps_u = |Y_m| / |X_m| - 1 and eps_v = |Y_n| / |X_n| - 1, give -eps_u / eps_v, to compare with
 nu(theta) of eq:PoissonsRatioDesign (the ratio of a mechanism motion); and the normal
 curvatures k_u = II(Y_m, Y_m)/I(Y_m, Y_m), k_v along the two directions give the out-of-plane
-ratio -k_v / k_u.
+ratio -k_v / k_u. A soft bending mode of the effective theory (tau = 0) has
+k_u / k_v = nu(theta) (eq:curvaturesToStrains, from the bending rows of eq:bendingTwistingModes),
+i.e. -k_v / k_u = -1 / nu; an ordinary plate with in-plane Poisson ratio nu bent about v0 has
+-k_v / k_u = nu instead. The principal curvatures are the eigenvalues of I^-1 II.
 """
 
 from __future__ import annotations
@@ -56,10 +59,13 @@ def effective_surface(pattern, x, y, interior=1):
     Xm, Xn, _, _ = _forms(X)
     K = (L * Nf - Mf**2) / (E * G - F**2)
     k_u, k_v = L / E, Nf / G
+    mean = (E * Nf - 2 * F * Mf + G * L) / (2 * (E * G - F**2))
+    root = np.sqrt(np.maximum(mean**2 - K, 0.0))
+    k_min, k_max = mean - root, mean + root
     eps_u = np.linalg.norm(Ym, axis=-1) / np.linalg.norm(Xm, axis=-1) - 1
     eps_v = np.linalg.norm(Yn, axis=-1) / np.linalg.norm(Xn, axis=-1) - 1
     s = slice(interior, -interior) if interior else slice(None)
-    K, k_u, k_v, eps_u, eps_v = (a[s, s] for a in (K, k_u, k_v, eps_u, eps_v))
+    K, k_u, k_v, k_min, k_max, eps_u, eps_v = (a[s, s] for a in (K, k_u, k_v, k_min, k_max, eps_u, eps_v))
     big = np.abs(eps_v) > 0.1 * np.max(np.abs(eps_v))
     curved = np.abs(k_u) > 0.1 * np.max(np.abs(k_u))
     return {
@@ -68,6 +74,7 @@ def effective_surface(pattern, x, y, interior=1):
         "gauss_curvature_fraction_negative": float(np.mean(K < 0)),
         "gauss_curvature_sign": int(np.sign(np.median(K))),
         "k_u_median": float(np.median(k_u)), "k_v_median": float(np.median(k_v)),
+        "principal_curvatures_median": [float(np.median(k_min)), float(np.median(k_max))],
         "out_of_plane_ratio_median": float(np.median(-k_v[curved] / k_u[curved])) if curved.any() else None,
         "eps_u_median": float(np.median(eps_u)), "eps_v_median": float(np.median(eps_v)),
         "in_plane_ratio_median": float(np.median(-eps_u[big] / eps_v[big])) if big.any() else None,

@@ -70,6 +70,17 @@ def test_loose_corner_is_the_only_zero_stiffness_direction_at_the_reference():
     assert np.all(np.abs(amplitude.reshape(-1)[:-1]) < 1e-10)
 
 
+def test_corner_panel_clamp_leaves_no_zero_stiffness_direction():
+    """Clamping the loose corner's panel (boundary.corner_panel) instead of the centre pins: the
+    reference Hessian is positive definite (smallest eigenvalue far above round-off)."""
+    pattern = pattern_for(parse_design("miura()"), 0.25, 3, 3)
+    system = System(pattern, BarHingeModel(), clamped=bc.corner_panel(pattern))
+    _, _, H, _ = system.derivatives(pattern.reference())
+    w = np.linalg.eigvalsh(H.toarray())
+    assert w[0] > 1e-8 * w[-1]
+    assert bc.corner_panel(pattern).sum() == 4 and bc.corner_panel(pattern)[bc.loose_corner(pattern)].all()
+
+
 def test_moment_scene_is_linear_at_small_moments_and_obeys_clapeyron(tmp_path):
     """Small end moments (linear regime): the relaxed energy is half the work of the loads
     (Clapeyron's theorem for a linear response), and reversing the moments reverses the
@@ -138,10 +149,11 @@ def test_bad_moment_sets_and_free_rigid_motions_are_refused(tmp_path):
     plan, _ = load_scene_file(_scene(tmp_path, body, "a.toml"))
     with pytest.raises(SceneError, match="exactly one of side, indices"):
         plan.build(pattern, x)
-    body = "[[clamp]]\ncentre = false\n[[moment]]\nside = \"left\"\nabout = \"v0\"\nmagnitude = 1\n"
-    plan, _ = load_scene_file(_scene(tmp_path, body, "b.toml"))
-    with pytest.raises(SceneError, match="centre must be true"):
-        plan.build(pattern, x)
+    for key in ("centre", "corner_panel"):
+        body = f"[[clamp]]\n{key} = false\n[[moment]]\nside = \"left\"\nabout = \"v0\"\nmagnitude = 1\n"
+        plan, _ = load_scene_file(_scene(tmp_path, body, "b.toml"))
+        with pytest.raises(SceneError, match=f"{key} must be true"):
+            plan.build(pattern, x)
     # two pins leave the rotation about their line free: refused with a message, not a singular Newton
     body = ("[[clamp]]\nindices = [[1, 1], [2, 1]]\n[[moment]]\nside = \"left\"\ncells = 1\nabout = \"v0\"\n"
             "magnitude = 1e-3\n")

@@ -11,7 +11,10 @@ index r = i + 1, c = j + 1 for the labels (i, j) of Fig:oridom; i runs along u0,
 * ``centre_pins(pattern)``: three corners of the central panel - the smallest non-collinear
   clamp set, for force-loaded scenes (e.g. end moments) whose only constraint is to remove the
   six rigid motions (the three pinned vertices also keep the three lengths of their triangle,
-  which the stiff panel nearly keeps anyway).
+  which the stiff panel nearly keeps anyway);
+* ``corner_panel(pattern)``: the four corners of the top-right panel - the panel of the loose
+  corner (:func:`loose_corner`), so that clamping it removes the rigid motions and that vertex's
+  zero-stiffness direction at once (it also keeps that one panel flat).
 
 Loads: ``point_force`` and ``distributed_force`` (dead loads), and ``couple_forces`` - a pure
 couple (zero resultant force, moment M about the set's centroid) spread over a vertex set.
@@ -84,6 +87,13 @@ def centre_pins(pattern):
     mask = np.zeros(pattern.shape, bool)
     r, c = pattern.M, pattern.N
     mask[r, c] = mask[r + 1, c] = mask[r, c + 1] = True
+    return mask
+
+
+def corner_panel(pattern):
+    """The four vertices of the top-right panel, (2M - 2 .. 2M - 1, 2N - 2 .. 2N - 1) in (i, j)."""
+    mask = np.zeros(pattern.shape, bool)
+    mask[-2:, -2:] = True
     return mask
 
 
@@ -201,5 +211,5 @@ def couple_forces(y, mask, moment):
     return out
 
 
-__all__ = ["Clamp", "Motion", "SIDES", "centre_pins", "check_pins_rigid_motions", "couple_forces",
+__all__ = ["Clamp", "Motion", "SIDES", "centre_pins", "check_pins_rigid_motions", "corner_panel", "couple_forces",
            "distributed_force", "indices", "loose_corner", "point_force", "side", "strip", "vertex_areas"]

@@ -18,9 +18,11 @@ A scene file (TOML, parsed with tomllib, nothing evaluated)::
     load_steps = 8              # optional
     [model]                     # optional: alpha_s, alpha_f, bending_hessian = [H11, H12, H22],
     alpha_s = -3.0              #           fold_convention = "both" | "each"
-    [[clamp]]                   # one or more; exactly one of side / strip / indices / centre
-    side = "left"               # left | right | bottom | top; centre = true: three corners of the
-                                # central panel (only removes the rigid motions, for force loads)
+    [[clamp]]                   # one or more; exactly one of side / strip / indices / centre /
+    side = "left"               # corner_panel; side: left | right | bottom | top; centre = true:
+                                # three corners of the central panel; corner_panel = true: the four
+                                # corners of the top-right panel (both only remove the rigid motions,
+                                # for force loads; corner_panel also holds the loose corner)
     cells = 1                   # width in cells (0 = outermost vertex row)
     [clamp.rotate]              # optional rigid motion of this set
     axis = [0, 1, 0]
@@ -157,7 +159,7 @@ def twist(angle):
 # -- scene files --------------------------------------------------------------------------------
 TOP_KEYS = {"design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
 MODEL_KEYS = {"alpha_s", "alpha_f", "bending_hessian", "fold_convention"}
-CLAMP_KEYS = {"side", "strip", "indices", "centre", "cells", "rotate", "translate"}
+CLAMP_KEYS = {"side", "strip", "indices", "centre", "corner_panel", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
 TRANSLATE_KEYS = {"vector"}
 FORCE_KEYS = {"side", "indices", "all", "cells", "vector", "density"}
@@ -203,16 +205,17 @@ def _vertex_set(pattern, spec, where, choices):
         return bc.side(pattern, spec["side"], width)
     if k == "strip":
         return bc.strip(pattern, _count(spec["strip"], f"{where}.strip", 1))
-    if k in ("all", "centre"):
+    if k in ("all", "centre", "corner_panel"):
         if spec[k] is not True:
             raise SceneError(f"{where}.{k} must be true when given")
-        return np.ones(pattern.shape, bool) if k == "all" else bc.centre_pins(pattern)
+        return {"all": lambda p: np.ones(p.shape, bool), "centre": bc.centre_pins,
+                "corner_panel": bc.corner_panel}[k](pattern)
     return bc.indices(pattern, spec["indices"])
 
 
 def _clamp_from_spec(pattern, y0, spec, k):
     where = f"clamp[{k}]"
-    mask = _vertex_set(pattern, spec, where, ("side", "strip", "indices", "centre"))
+    mask = _vertex_set(pattern, spec, where, ("side", "strip", "indices", "centre", "corner_panel"))
     motion = None
     if "rotate" in spec or "translate" in spec:
         rot, tr = spec.get("rotate", {}), spec.get("translate", {})

@@ -106,7 +106,8 @@ def _soft_prediction(nu):
 
 
 def moment_scenes(studies):
-    L = ["| scene | l | alpha_s | M | converged | Newton its (steps) | E_final str / bend / fold | E_str / E_bend "
+    L = ["| scene | l | alpha_s | M | converged (last grad / grad_0) | Newton its (steps) | E_final str / bend / fold "
+         "| E_str / E_bend "
          "| K median | fraction K < 0 | sign eq:signGC | k_u median | k_v median | -k_v/k_u | soft mode -1/nu "
          "| plate nu | principal curvatures (median) |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -119,7 +120,8 @@ def moment_scenes(studies):
             pc = s.get("principal_curvatures_median")
             pc = "n/a" if pc is None else f"{pc[0]:+.2e}, {pc[1]:+.2e}"
             oop = np.nan if s["out_of_plane_ratio_median"] is None else s["out_of_plane_ratio_median"]
-            L.append(f"| {name} | 2^-{row['level']} | {r['model']['alpha_s']:g} | {M:g} | {row['converged']} | "
+            L.append(f"| {name} | 2^-{row['level']} | {r['model']['alpha_s']:g} | {M:g} | "
+                     f"{row['converged']} ({row['grad_norm'] / row['grad_ref']:.1e}) | "
                      f"{row['iterations']} ({row['load_steps']}) | {e['str']:.3g} / {e['bend']:.3g} / {e['fold']:.3g} | "
                      f"{e['str'] / e['bend']:.2f} | {s['gauss_curvature_median']:+.3e} | "
                      f"{s['gauss_curvature_fraction_negative']:.2f} | {row['signGC_bend_expected']:+d} | "

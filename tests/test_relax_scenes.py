@@ -136,6 +136,8 @@ def test_mirrored_design_and_load_give_the_mirrored_state(tmp_path):
      "unknown key 'force'"),
     ("[[clamp]]\ncentre = true\nmoment = 3\n", "unknown key 'moment'"),
     ("[[clamp]]\ncentre = true\n[moment]\nside = \"left\"\n", "array of tables"),
+    # a force load with nothing clamped: every rigid motion free
+    ("[[moment]]\nside = \"left\"\nabout = \"v0\"\nmagnitude = 1\n", "at least one \\[\\[clamp\\]\\]"),
 ])
 def test_bad_moment_input_is_refused_before_any_computation(tmp_path, body, message):
     with pytest.raises(SceneError, match=message):

@@ -105,8 +105,21 @@ def _soft_prediction(nu):
     return -1.0 / nu
 
 
+def _worst_step_gradient(row):
+    """Largest final |g| / |g_0| over the load steps (each step's history starts at iteration 0)."""
+    worst, first, last = 0.0, None, None
+    for h in row["history"] + [{"iteration": 0}]:
+        if h["iteration"] == 0:
+            if first is not None:
+                worst = max(worst, last / first)
+            first = h.get("grad_norm")
+        last = h.get("grad_norm")
+    return worst
+
+
 def moment_scenes(studies):
-    L = ["| scene | l | alpha_s | M | converged (last grad / grad_0) | Newton its (steps) | E_final str / bend / fold "
+    L = ["| scene | l | alpha_s | M | converged (worst step: final grad / grad_0) | Newton its (steps) "
+         "| E_final str / bend / fold "
          "| E_str / E_bend "
          "| K median | fraction K < 0 | sign eq:signGC | k_u median | k_v median | -k_v/k_u | soft mode -1/nu "
          "| plate nu | principal curvatures (median) |",
@@ -121,7 +134,7 @@ def moment_scenes(studies):
             pc = "n/a" if pc is None else f"{pc[0]:+.2e}, {pc[1]:+.2e}"
             oop = np.nan if s["out_of_plane_ratio_median"] is None else s["out_of_plane_ratio_median"]
             L.append(f"| {name} | 2^-{row['level']} | {r['model']['alpha_s']:g} | {M:g} | "
-                     f"{row['converged']} ({row['grad_norm'] / row['grad_ref']:.1e}) | "
+                     f"{row['converged']} ({_worst_step_gradient(row):.1e}) | "
                      f"{row['iterations']} ({row['load_steps']}) | {e['str']:.3g} / {e['bend']:.3g} / {e['fold']:.3g} | "
                      f"{e['str'] / e['bend']:.2f} | {s['gauss_curvature_median']:+.3e} | "
                      f"{s['gauss_curvature_fraction_negative']:.2f} | {row['signGC_bend_expected']:+d} | "

@@ -183,3 +183,22 @@ def test_effective_surface_of_a_paraboloid_graph():
     assert s["gauss_curvature_median"] == pytest.approx(a * b, rel=4e-2)
     assert s["principal_curvatures_median"] == pytest.approx([b, a], rel=2e-2)
     assert s["out_of_plane_ratio_median"] == pytest.approx(-b / a, rel=2e-2)
+
+
+@pytest.mark.parametrize("about", ["u0", "v0", "normal"])
+def test_moment_about_a_lattice_axis_is_magnitude_times_its_unit_vector(tmp_path, about):
+    """The built forces of a [[moment]] table have zero resultant and moment magnitude * e, e the
+    unit lattice axis (generic design: u0 and v0 are not orthogonal, so a mix-up would show)."""
+    from origami_sym.equilibrium.scene import lattice_axes
+
+    pattern = pattern_for(parse_design(GENERIC), 0.25, 4, 3)
+    x = pattern.reference()
+    body = f"[[clamp]]\ncorner_panel = true\n[[moment]]\nside = \"left\"\ncells = 1\nabout = \"{about}\"\nmagnitude = 0.7\n"
+    plan, _ = load_scene_file(_scene(tmp_path, body))
+    _, f = plan.build(pattern, x)
+    mask = bc.side(pattern, "left", 1)
+    u, v = lattice_axes(pattern)
+    e = {"u0": u, "v0": v, "normal": np.cross(u, v) / np.linalg.norm(np.cross(u, v))}[about]
+    c = x[mask].mean(axis=0)
+    np.testing.assert_allclose(f.reshape(-1, 3).sum(axis=0), 0, atol=1e-13)
+    np.testing.assert_allclose(np.cross(x[mask] - c, f[mask]).sum(axis=0), 0.7 * e, atol=1e-12)

@@ -136,7 +136,7 @@ def moment_scenes(studies):
             L.append(f"| {name} | 2^-{row['level']} | {r['model']['alpha_s']:g} | {M:g} | "
                      f"{row['converged']} ({_worst_step_gradient(row):.1e}) | "
                      f"{row['iterations']} ({row['load_steps']}) | {e['str']:.3g} / {e['bend']:.3g} / {e['fold']:.3g} | "
-                     f"{e['str'] / e['bend']:.2f} | {s['gauss_curvature_median']:+.3e} | "
+                     f"{e['str'] / e['bend'] if e['bend'] > 0 else np.nan:.2f} | {s['gauss_curvature_median']:+.3e} | "
                      f"{s['gauss_curvature_fraction_negative']:.2f} | {row['signGC_bend_expected']:+d} | "
                      f"{s['k_u_median']:+.3e} | {s['k_v_median']:+.3e} | {oop:+.3f} | {_soft_prediction(nu):+.3f} | "
                      f"{nu:+.3f} | {pc} |")
@@ -161,6 +161,8 @@ def moment_plot(studies):
         for row in r["levels"]:
             ratio = row["ell"] ** (r["model"]["alpha_s"] + 2)
             s, e = row["effective_surface"], row["E_final"]
+            if s["out_of_plane_ratio_median"] is None or e["bend"] <= 0:
+                continue  # a failed solve (the loose-corner rows): in the table, not in the plot
             marker = {"moment_bend_small.toml": "v", "moment_bend_large.toml": "^"}.get(pathlib.Path(r["scene"]).name, "o")
             marker = "s" if row["level"] == 4 else marker
             axes[0].semilogx(ratio, s["out_of_plane_ratio_median"], marker, color=c, ms=7)

@@ -202,3 +202,18 @@ def test_moment_about_a_lattice_axis_is_magnitude_times_its_unit_vector(tmp_path
     c = x[mask].mean(axis=0)
     np.testing.assert_allclose(f.reshape(-1, 3).sum(axis=0), 0, atol=1e-13)
     np.testing.assert_allclose(np.cross(x[mask] - c, f[mask]).sum(axis=0), 0.7 * e, atol=1e-12)
+
+
+def test_cli_says_when_a_level_does_not_converge(tmp_path, capsys):
+    """A point force on the loose corner with only the centre pins: the corner has no first-order
+    stiffness, Newton cannot reach the tolerance, and relax says so on stderr with exit status 1
+    (not just converged = false inside the table)."""
+    from origami_sym.cli import main
+
+    scene = tmp_path / "loose.toml"
+    scene.write_text('cells = [3, 3]\n[[clamp]]\ncentre = true\n[[force]]\nindices = [[5, 5]]\n'
+                     'vector = [0.0, 1e-3, 0.0]\n')
+    status = main(["relax", "miura()", "--scene", str(scene), "--levels", "3", "--json"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 1
+    assert len(err) == 1 and "l = 2^-3 did not converge" in err[0] and "loose corner" in err[0]

@@ -19,7 +19,8 @@ EXIT_BROKEN_PIPE = 141  # stdout closed early (``| head``): quiet
 
 EXIT_HELP = """exit status:
   0    success
-  1    the command ran and a check it reports failed (verify, soft-mode, run, generate --check)
+  1    the command ran and a check it reports failed (verify, soft-mode, run, generate --check,
+       relax: a level that did not converge)
   2    bad input: DESIGN, an option value out of range, an unusable output location
   3    the computation could not finish (out of memory, recursion, numeric overflow)
   4    reading or writing a file failed while the command ran

@@ -7,6 +7,8 @@ FOLD files, table.md, table.json and plots.
 
 from __future__ import annotations
 
+import sys
+
 from origami_sym.cli.common import add_hessian, add_json, print_json
 
 
@@ -59,4 +61,11 @@ def run(args) -> int:
         print_json(result)
     else:
         print(markdown_table(result))
-    return 0
+    # a level that did not converge is a failed check (exit 1), said on stderr, not only in the table
+    failed = [r for r in result["levels"] if not r.get("converged", True)]
+    for r in failed:
+        print(f"origami-sym relax: l = 2^-{r['level']} did not converge: {r.get('stop_reason', 'stopped')} after "
+              f"{r['iterations']} iterations, |g| = {r['grad_norm']:.3g} (asked {args.gtol:g} x {r.get('grad_ref', 0):.3g}); "
+              "usual causes: a free zero-stiffness direction (docs/relax/scenes.md, the loose corner) or load steps "
+              "too large (--load-steps)", file=sys.stderr)
+    return 1 if failed else 0

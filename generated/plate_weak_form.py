@@ -2,7 +2,7 @@
 # kernel: plate_weak_form
 # kernel-version: 1.1
 # sympy-version: 1.14.0
-# input-hash: sha256:d7ff671281f03b29ef0590616745d00918370fb825a9c9a554169b71e5ddafa4
+# input-hash: sha256:f3766ac79d708e40681d8e8fe160d8782b4481895d4e5d9f8e8ec0bac96660b7
 """Pointwise density of the relaxed effective plate energy, its gradient and Hessian in the jet.
 
 Derived with SymPy in origami_sym/plate/weak_form.py (docs/plate/model.md). Inputs (NumPy arrays,

@@ -54,6 +54,25 @@ def _symbols():
     return J, funcs, lattice, (wm, wc, eta)
 
 
+def _parts(regularization, F, H, II, grad_theta, coeff, lattice, weights):
+    """[W_plate, W_metric, W_coupling] (module docstring) from F, the H_i, II, grad theta and the
+    coefficients ``coeff[name]`` - functions of phi or their symbols, whichever the caller derives with."""
+    a1, a2, b1, b2 = lattice
+    wm, wc, eta = weights
+    if regularization == "plate":
+        z = [II[0, 0], II[0, 1], II[1, 0], II[1, 1], *grad_theta]
+        W_plate = sum(z[i] * coeff[f"KK{min(i, j)}{max(i, j)}"] * z[j] for i in range(6) for j in range(6))
+    else:
+        W_plate = eta * (sum(H[i][a, b] ** 2 for i in range(3) for a in range(2) for b in range(2))
+                         + grad_theta[0] ** 2 + grad_theta[1] ** 2)
+    G = sp.Matrix([[coeff["G11"], coeff["G12"]], [coeff["G12"], coeff["G22"]]])
+    E = F.T * F - G
+    W_metric = wm * sum(E[a, b] ** 2 for a in range(2) for b in range(2))
+    u0, v0 = sp.Matrix([a1, a2]), sp.Matrix([b1, b2])
+    coupling = coeff["c_v"] * (u0.T * II * u0)[0] + coeff["c_u"] * (v0.T * II * v0)[0]
+    return [W_plate, W_metric, wc * coupling ** 2]
+
+
 def density(regularization="plate"):
     """(J, funcs, lattice, weights, [W_plate, W_metric, W_coupling]) as SymPy expressions."""
     if regularization not in REGULARIZATIONS:
@@ -65,21 +84,9 @@ def density(regularization="plate"):
     N = F[:, 0].cross(F[:, 1])
     n = N / sp.sqrt(N.dot(N))
     II = sp.Matrix(2, 2, lambda a, b: sum(n[i] * H[i][a, b] for i in range(3)))
-    grad_theta = [f["dtheta_dphi"] * p1, f["dtheta_dphi"] * p2]
-    if regularization == "plate":
-        z = [II[0, 0], II[0, 1], II[1, 0], II[1, 1], *grad_theta]
-        KK = lambda i, j: f[f"KK{min(i, j)}{max(i, j)}"]  # noqa: E731
-        W_plate = sum(z[i] * KK(i, j) * z[j] for i in range(6) for j in range(6))
-    else:
-        W_plate = eta * (sum(H[i][a, b] ** 2 for i in range(3) for a in range(2) for b in range(2))
-                         + grad_theta[0] ** 2 + grad_theta[1] ** 2)
-    G = sp.Matrix([[f["G11"], f["G12"]], [f["G12"], f["G22"]]])
-    E = F.T * F - G
-    W_metric = wm * sum(E[a, b] ** 2 for a in range(2) for b in range(2))
-    u0, v0 = sp.Matrix([a1, a2]), sp.Matrix([b1, b2])
-    c = f["c_v"] * (u0.T * II * u0)[0] + f["c_u"] * (v0.T * II * v0)[0]
-    W_coupling = wc * c ** 2
-    return J, f, (a1, a2, b1, b2), (wm, wc, eta), [W_plate, W_metric, W_coupling]
+    parts = _parts(regularization, F, H, II, [f["dtheta_dphi"] * p1, f["dtheta_dphi"] * p2], f,
+                   (a1, a2, b1, b2), (wm, wc, eta))
+    return J, f, (a1, a2, b1, b2), (wm, wc, eta), parts
 
 
 def _replace_functions(exprs, J, f):
@@ -140,20 +147,8 @@ def _intermediate_density(regularization):
     for (k, o), s in Csym.items():
         if o < 2:
             partials[s] = {phi: Csym[(k, o + 1)]}
-    grad_theta = [c["dtheta_dphi"] * p1, c["dtheta_dphi"] * p2]
-    if regularization == "plate":
-        z = [II[0, 0], II[0, 1], II[1, 0], II[1, 1], *grad_theta]
-        W_plate = sum(z[i] * c[f"KK{min(i, j)}{max(i, j)}"] * z[j] for i in range(6) for j in range(6))
-    else:
-        W_plate = eta * (sum(H[i][a, b] ** 2 for i in range(3) for a in range(2) for b in range(2))
-                         + grad_theta[0] ** 2 + grad_theta[1] ** 2)
-    G = sp.Matrix([[c["G11"], c["G12"]], [c["G12"], c["G22"]]])
-    E = F.T * F - G
-    W_metric = wm * sum(E[a, b] ** 2 for a in range(2) for b in range(2))
-    u0, v0 = sp.Matrix([a1, a2]), sp.Matrix([b1, b2])
-    coupling = c["c_v"] * (u0.T * II * u0)[0] + c["c_u"] * (v0.T * II * v0)[0]
-    W_coupling = wc * coupling ** 2
-    return J, Csym, lattice, (wm, wc, eta), [W_plate, W_metric, W_coupling], partials, definitions
+    parts = _parts(regularization, F, H, II, [c["dtheta_dphi"] * p1, c["dtheta_dphi"] * p2], c, lattice, (wm, wc, eta))
+    return J, Csym, lattice, (wm, wc, eta), parts, partials, definitions
 
 
 def _total_derivative(expr, x, partials, memo):

@@ -2,7 +2,7 @@
 # kind: parametric
 # generator-version: 1.0
 # sympy-version: 1.14.0
-# input-hash: sha256:6f33dd4bcbc26a88dd53897c2e4540bca8470f980d7d4f142c8a254a2ce38bb8
+# input-hash: sha256:bd45e4c5ac32e274f3d0ed0e7a840d9ff2e6a35782c1009b5434bff953ca147e
 # slug: parametric_eggbox
 # family: eggbox
 # quantities: nu norm_u norm_v u_sq v_sq u_dot_v A V_123 V_234 V_341 V_412 u_dot_du v_dot_dv gauss_sign_bend gauss_sign_twist b_1 b_2 b_3 b_4 K_u0_eig_min K_u0_eig_max K_v0_eig_min K_v0_eig_max delta
@@ -42,6 +42,8 @@ Quantities (``NAME(theta, *parameters)`` or ``evaluate(names, theta, *parameters
 ``validity(*parameters)``: 0 where the design is valid, else 1 + index into REASONS (the first
 violated condition, in the order Design validation checks them); ``interval(*parameters)``:
 (theta-, theta+) in closed form;
+``interval_with_errors(*parameters)``: the ends with their error bounds and the code of an
+uncertified end (INTERVAL_REASONS); ``interval_solve``: the certified solve for any family.
 ``reference(*parameters)``: theta-free values of the reference vertex. NumPy only.
 """
 
@@ -52,7 +54,7 @@ ARGUMENTS = ('theta', 'l', 'w', 'alpha', 'fold')
 PARAMETERS = ('l', 'w', 'alpha', 'fold')
 QUANTITIES = ('nu', 'norm_u', 'norm_v', 'u_sq', 'v_sq', 'u_dot_v', 'A', 'V_123', 'V_234', 'V_341', 'V_412', 'u_dot_du', 'v_dot_dv', 'gauss_sign_bend', 'gauss_sign_twist', 'b_1', 'b_2', 'b_3', 'b_4', 'K_u0_eig_min', 'K_u0_eig_max', 'K_v0_eig_min', 'K_v0_eig_max', 'delta')
 GENERATOR_VERSION = '1.0'
-INPUT_HASH = '6f33dd4bcbc26a88dd53897c2e4540bca8470f980d7d4f142c8a254a2ce38bb8'
+INPUT_HASH = 'bd45e4c5ac32e274f3d0ed0e7a840d9ff2e6a35782c1009b5434bff953ca147e'
 CLOSED_FORM_INTERVAL = True
 REASONS = (
     'input: sector angle alpha must lie in (0, pi)',
@@ -69,6 +71,7 @@ REASONS = (
     'eq:selfConstraint: panels conv(0, t1r, t4r) and conv(0, t2r, t3r) intersect away from the vertex',
 )
 _REFERENCE = ('ref_V_123', 'ref_V_234', 'ref_V_341', 'ref_V_412', 'ref_c2', 'ref_scale', 'ref_area_sq', 'angle_sum', 'check_0', 'check_1', 'check_2', 'check_3')
+_STRUCTURE = ('s_X', 's_Y', 's_A0', 's_R', 'ref_scale', 's_noise', 'ev_123_plus', 'ev_123_minus', 'ev_412_plus', 'ev_412_minus', 'ev_234_plus', 'ev_234_minus')
 _CHECKS = (('input: sector angle alpha must lie in (0, pi)', 'check_0'), ('input: sector angle alpha must lie in (0, pi)', 'check_1'), ('input: crease length w must be positive', 'check_2'), ('input: crease length l must be positive', 'check_3'))
 
 
@@ -1655,6 +1658,64 @@ def _k_events(theta, l, w, alpha, fold):
     V_412 = l*t1r_y*t2d_z
     return V_123, V_234, V_341, V_412, delta_rel
 
+def _k_structure(theta, l, w, alpha, fold):
+    """54 assignments."""
+    t1r_x = w*numpy.cos(alpha)
+    t1r_y = w*numpy.sin(alpha)
+    t3r_x = w*numpy.cos(alpha)
+    t3r_y = -w*numpy.sin(alpha)*numpy.cos(fold)
+    t3r_z = -w*numpy.sin(alpha)*numpy.sin(fold)
+    r_g11 = t1r_x**2 + t1r_y**2
+    r_g13 = t1r_x*t3r_x + t1r_y*t3r_y
+    r_g33 = t3r_x**2 + t3r_y**2 + t3r_z**2
+    r_rhs1 = l*w*numpy.cos(alpha)
+    r_rhs3 = l*w*numpy.cos(alpha)
+    r_det = r_g11*r_g33 - r_g13**2
+    r_a = (-r_g13*r_rhs3 + r_g33*r_rhs1)/r_det
+    r_b = (r_g11*r_rhs3 - r_g13*r_rhs1)/r_det
+    r_c2 = (l**2 - r_a*r_rhs1 - r_b*r_rhs3)/r_det
+    r_c = numpy.sqrt(r_c2)
+    t2r_x = r_a*t1r_x + r_b*t3r_x + r_c*t1r_y*t3r_z
+    t2r_y = r_a*t1r_y + r_b*t3r_y - r_c*t1r_x*t3r_z
+    t2r_z = r_b*t3r_z + r_c*(t1r_x*t3r_y - t1r_y*t3r_x)
+    r_noise = 1 + r_g11*r_g33*(w*abs(r_a) + w*abs(r_b) + (1/2)*(l**2 + abs(r_a*r_rhs1) + abs(r_b*r_rhs3))/numpy.sqrt(r_c2*r_det))/(l*r_det)
+    g11 = t1r_x**2 + t1r_y**2
+    g12 = t1r_x*t2r_x + t1r_y*t2r_y
+    g14 = l*t1r_x
+    g22 = t2r_x**2 + t2r_y**2 + t2r_z**2
+    g23 = t2r_x*t3r_x + t2r_y*t3r_y + t2r_z*t3r_z
+    g33 = t3r_x**2 + t3r_y**2 + t3r_z**2
+    g34 = l*t3r_x
+    g44 = l**2
+    ref_scale = numpy.sqrt(numpy.maximum(numpy.maximum(numpy.maximum(g11, g22), g33), g44))
+    n4 = numpy.sqrt(g44)
+    c3_x = g34*l/g44
+    a3_x = -c3_x + t3r_x
+    b3_y = -l*t3r_z/n4
+    s_X = a3_x*t1r_x + t1r_y*t3r_y
+    s_Y = b3_y*t1r_y
+    s_A0 = c3_x*t1r_x
+    s_R = numpy.sqrt(s_X**2 + s_Y**2)
+    s_n12 = numpy.sqrt(t1r_x**2*t2r_z**2 + t1r_y**2*t2r_z**2 + (t1r_x*t2r_y - t1r_y*t2r_x)**2)
+    s_n23 = numpy.sqrt((t2r_x*t3r_y - t2r_y*t3r_x)**2 + (-t2r_x*t3r_z + t2r_z*t3r_x)**2 + (t2r_y*t3r_z - t2r_z*t3r_y)**2)
+    s_n14 = abs(l)*abs(t1r_y)
+    s_n34 = numpy.sqrt(l**2*t3r_y**2 + l**2*t3r_z**2)
+    ev_123_plus = (g12*g23 + s_n12*s_n23)/g22
+    s_y412_plus = (g12*g14 + s_n12*s_n14)/g11
+    s_det412_plus = g22*g44 - s_y412_plus**2
+    ev_412_plus = g23*(g12*g44 - g14*s_y412_plus)/s_det412_plus + g34*(-g12*s_y412_plus + g14*g22)/s_det412_plus
+    s_y234_plus = (g23*g34 + s_n23*s_n34)/g33
+    s_det234_plus = g22*g44 - s_y234_plus**2
+    ev_234_plus = g12*(g23*g44 - g34*s_y234_plus)/s_det234_plus + g14*(g22*g34 - g23*s_y234_plus)/s_det234_plus
+    ev_123_minus = (g12*g23 - s_n12*s_n23)/g22
+    s_y412_minus = (g12*g14 - s_n12*s_n14)/g11
+    s_det412_minus = g22*g44 - s_y412_minus**2
+    ev_412_minus = g23*(g12*g44 - g14*s_y412_minus)/s_det412_minus + g34*(-g12*s_y412_minus + g14*g22)/s_det412_minus
+    s_y234_minus = (g23*g34 - s_n23*s_n34)/g33
+    s_det234_minus = g22*g44 - s_y234_minus**2
+    ev_234_minus = g12*(g23*g44 - g34*s_y234_minus)/s_det234_minus + g14*(g22*g34 - g23*s_y234_minus)/s_det234_minus
+    return s_X, s_Y, s_A0, s_R, ref_scale, r_noise, ev_123_plus, ev_123_minus, ev_412_plus, ev_412_minus, ev_234_plus, ev_234_minus
+
 def _k_interval(theta, l, w, alpha, fold):
     """2 assignments."""
     theta_minus = -fold
@@ -1666,12 +1727,22 @@ _KERNELS = {'nu': _k_nu, 'norm_u': _k_norm_u, 'norm_v': _k_norm_v, 'u_sq': _k_u_
 _CLOSED_INTERVAL = _k_interval
 
 BLOCK = 8192  # values per kernel call: the intermediates of one block stay in cache
-SCAN = 512  # root solve: theta grid per half-turn before bisection
-BISECT = 64  # bisection steps (the bracket reaches one ulp long before)
-# Delta has a double zero at the flat state of a Euclidean vertex (no sign change; the V_ijk end
-# the interval there), so rounding may make it slightly negative: tolerated below this level
-_DELTA_REL = 1e-13
+_EPS = 2.0 ** -52
 _TANGENT_REL = 1e-12  # |V_ijk^r| <= 1e-12 max|t_i^r|^3 counts as zero (as Design.validate for float designs)
+# The certified interval solve (interval_solve): every candidate end is a closed form in the event
+# structure; a candidate counts as the end only after float64 sign checks on a bracket around it
+# with margins of _MARGIN times the quantity's scale (an error model of the kernels' float64
+# evaluation, not interval arithmetic), bracket half-widths delta0 16^j for j < _LEVELS
+_MARGIN = 64 * _EPS
+_LEVELS = 7
+# an event whose c = (x_event - A0)/R lies within _MERGE noise(c) of +-1 is the double zero of
+# Delta at the V_341 zero (flat or fully folded state) within the data noise: the V_341 zero is
+# the end there (as kinematics.interval_numeric solves the system for double roots)
+_MERGE = 64
+_EVENT_NAMES = ("V_123", "V_234", "V_341", "V_412", "Delta")  # the columns of _k_events
+INTERVAL_REASONS = tuple(
+    f"interval: a zero of {k} is a candidate end that float64 sign checks cannot decide; "
+    "origami-sym interval DESIGN certifies it at 60 digits" for k in _EVENT_NAMES)
 
 
 class IntervalError(ValueError):
@@ -1743,51 +1814,114 @@ def reasons(code):
     return table[code]
 
 
-def _ok(theta, flat, sign):
-    V123, V234, V341, V412, delta_rel = _blocked(_k_events, [theta, *flat], 5)
-    ok = (delta_rel >= -_DELTA_REL) & (sign[0] * V123 > 0) & (sign[1] * V234 > 0) & (sign[2] * V341 > 0) & (sign[3] * V412 > 0)
-    return ok
+def _candidates(st, direction):
+    """Every zero in direction*(0, pi] of V_341 and of the x-events (closed forms): arrays
+    (theta, column of _k_events, delta0 = its float64 error estimate), one row per design."""
+    phi = numpy.arctan2(st["s_Y"], st["s_X"])
+    R, A0 = st["s_R"], st["s_A0"]
+    noise_c = 16 * _EPS * st["s_noise"] * st["ref_scale"] ** 2 / R  # of c = (x - A0)/R and of phi
+    floor = 4 * _EPS * numpy.pi
+    thetas = [direction * numpy.mod(direction * phi, numpy.pi)]  # V_341 = |t4| R sin(theta - phi)
+    columns, delta0 = [2], [noise_c + floor]
+    for column, key in ((4, "123"), (3, "412"), (1, "234")):
+        for tag in ("plus", "minus"):
+            c = (st[f"ev_{key}_{tag}"] - A0) / R
+            simple = numpy.abs(c) < 1 - _MERGE * noise_c  # else no zero, or the double zero at V_341 = 0
+            rho = numpy.arccos(numpy.clip(c, -1.0, 1.0))
+            for s in (1.0, -1.0):
+                t = numpy.mod(direction * (phi + s * rho), 2 * numpy.pi)
+                keep = simple & (t > 0) & (t <= numpy.pi)
+                thetas.append(numpy.where(keep, direction * t, numpy.nan))
+                columns.append(column)
+                delta0.append(noise_c / numpy.sqrt(numpy.maximum(1 - c * c, noise_c)) + floor)
+    return numpy.stack(thetas, axis=1), numpy.array(columns), numpy.stack(delta0, axis=1)
 
 
-def interval_root_solve(*params):
-    """(theta-, theta+) by a bracketing solve: the first theta (from 0, each way) where a V_ijk
-    leaves its reference sign or Delta < 0 (c^2 D/|t2|^2 < -1e-13). Scan of SCAN points per half-turn, then
-    bisection of the predicate to adjacent doubles; the end returned is the last point where
-    the predicate holds (so it lies inside the interval up to the float64 evaluation of the
-    predicate). An event pair closer than pi/SCAN (a V_ijk touching zero and coming back) would
-    be missed; mechanism_interval (exact) is the reference in the tests."""
+def _decide(theta, column, delta, direction, pars, sign, scale):
+    """1 where the candidate's quantity crosses zero on the bracket theta -+ direction*delta
+    (on the design's branch), 0 where it keeps its reference sign on both sides, -1 undecided."""
+    at = [numpy.asarray(_blocked(_k_events, [theta + k * direction * delta, *pars], 5)) for k in (-1.0, 1.0)]
+    rows = numpy.arange(theta.size)
+    f_in, f_out = (sign[column, rows] * a[column, rows] for a in at)
+    margin = numpy.where(column == 4, _MARGIN, _MARGIN * scale ** 3)
+    status = numpy.full(theta.size, -1)
+    status[(f_in > margin) & (f_out > margin) & (column != 4)] = 0  # Delta never touches: x(theta) is monotone there
+    status[(f_in > margin) & (f_out < -margin)] = 1
+    return status
+
+
+def interval_solve(*params):
+    """(theta-, theta+, error-, error+, code) by the certified solve; arrays of the broadcast shape.
+
+    The candidate ends are closed forms: the zeros of V_341 (theta = phi + k pi) and the thetas
+    where x = t1.t3d reaches the x-value of a zero of Delta, V_412 or V_234 (the ``ev_*``
+    structure, derived in the generator). In order of |theta|, each is decided by sign checks of
+    its quantity on the design's branch at theta -+ delta (delta = its float64 error estimate
+    times 16^j, j < _LEVELS, until decided): the end is the first that crosses, ``error`` the
+    delta that certified it. Where a candidate before the end stays undecided the end is NaN
+    and ``code`` is 1 + its index into INTERVAL_REASONS (else 0; invalid designs: NaN, code 0).
+    Events within the data noise of the extremes of x (a double zero of Delta: flat or fully
+    folded states) are taken to be the V_341 zero there, so the end at a double root is as
+    accurate as phi; a design whose double root is split by less than that noise is treated as
+    double (as kinematics.interval_numeric does)."""
     shape, flat = _args(0.0, params)
+    st = dict(zip(_STRUCTURE, _blocked(_k_structure, flat, len(_STRUCTURE))))
     ref = dict(zip(_REFERENCE, _blocked(_k_reference, flat, len(_REFERENCE))))
-    sign = [numpy.sign(ref[f"ref_V_{ijk}"]) for ijk in ("123", "234", "341", "412")]
-    flat = flat[1:]  # the parameters (flat[0] is the dummy theta)
-    n = flat[0].size
-    ends = []
-    for direction in (-1.0, 1.0):
-        grid = direction * numpy.pi * numpy.arange(1, SCAN + 1) / SCAN
-        ok = _ok(numpy.repeat(grid, n), [numpy.tile(a, SCAN) for a in flat], [numpy.tile(s, SCAN) for s in sign])
-        ok = ok.reshape(SCAN, n)
-        first_bad = numpy.where(ok.all(axis=0), SCAN, numpy.argmin(ok, axis=0))
-        inside = numpy.where(first_bad == 0, 0.0, direction * numpy.pi * first_bad / SCAN)
-        outside = direction * numpy.pi * numpy.minimum(first_bad + 1, SCAN) / SCAN
-        done = first_bad == SCAN  # no event on the half-turn: the end is +-pi (V_341 at s = infinity)
-        for _ in range(BISECT):
-            mid = 0.5 * (inside + outside)
-            good = _ok(mid, flat, sign)
-            inside = numpy.where(good, mid, inside)
-            outside = numpy.where(good, outside, mid)
-        ends.append(numpy.where(done, direction * numpy.pi, inside))
+    sign = numpy.stack([numpy.sign(ref[f"ref_V_{ijk}"]) for ijk in ("123", "234", "341", "412")]
+                       + [numpy.ones(flat[0].size)])
+    pars = flat[1:]
     bad = validity(*params).reshape(-1) != 0
-    return tuple(numpy.where(bad, numpy.nan, e).reshape(shape) for e in ends)
+    out = []
+    for direction in (-1.0, 1.0):
+        theta, columns, delta0 = _candidates(st, direction)
+        n, m = theta.shape
+        order = numpy.argsort(numpy.where(numpy.isnan(theta), numpy.inf, direction * theta), axis=1, kind="stable")
+        theta = numpy.take_along_axis(theta, order, axis=1)
+        column = numpy.broadcast_to(columns, (n, m))[numpy.arange(n)[:, None], order]
+        delta0 = numpy.take_along_axis(delta0, order, axis=1)
+        status = numpy.where(numpy.isnan(theta) | bad[:, None], 0, -1)
+        delta = numpy.maximum(delta0, 4 * _EPS * numpy.maximum(1.0, numpy.abs(theta)))
+        for _ in range(_LEVELS):
+            i, j = numpy.nonzero(status == -1)
+            if i.size == 0:
+                break
+            status[i, j] = _decide(theta[i, j], column[i, j], delta[i, j], direction, [p[i] for p in pars],
+                                   sign[:, i], ref["ref_scale"][i])
+            delta[i, j] = numpy.where(status[i, j] == -1, 16 * delta[i, j], delta[i, j])
+        first = numpy.argmax(status != 0, axis=1)  # V_341 always crosses: every valid row has one
+        rows = numpy.arange(n)
+        certified = status[rows, first] == 1
+        end = numpy.where(certified & ~bad, theta[rows, first], numpy.nan)
+        error = numpy.where(certified & ~bad, delta[rows, first], numpy.nan)
+        code = numpy.where(certified | bad, 0, 1 + column[rows, first])
+        out.append((end, error, code))
+    (lo, elo, clo), (hi, ehi, chi) = out
+    code = numpy.where(clo != 0, clo, chi)
+    return tuple(a.reshape(shape) for a in (lo, hi, elo, ehi, code))
 
 
-def interval(*params):
-    """(theta-, theta+) arrays (NaN for invalid points): closed forms where the family has them."""
+def interval_with_errors(*params):
+    """(theta-, theta+, error-, error+, code): the closed forms where the family has them (error:
+    a few ulp of their float64 evaluation, code 0), else :func:`interval_solve`."""
     if _CLOSED_INTERVAL is None:
-        return interval_root_solve(*params)
+        return interval_solve(*params)
     shape, flat = _args(0.0, params)
     lo, hi = _blocked(_CLOSED_INTERVAL, flat, 2)
     bad = validity(*params).reshape(-1) != 0
-    return numpy.where(bad, numpy.nan, lo).reshape(shape), numpy.where(bad, numpy.nan, hi).reshape(shape)
+    lo, hi = numpy.where(bad, numpy.nan, lo), numpy.where(bad, numpy.nan, hi)
+    elo, ehi = (8 * _EPS * numpy.maximum(1.0, numpy.abs(e)) for e in (lo, hi))
+    return tuple(a.reshape(shape) for a in (lo, hi, elo, ehi, numpy.zeros(lo.size, dtype=numpy.int64)))
+
+
+def interval_reasons(code):
+    """The reason strings for an array of interval codes ('' where the ends are certified)."""
+    return numpy.array(["", *INTERVAL_REASONS], dtype=object)[numpy.asarray(code)]
+
+
+def interval(*params):
+    """(theta-, theta+) arrays (NaN for invalid points and uncertified ends): closed forms where
+    the family has them, else the certified solve."""
+    return interval_with_errors(*params)[:2]
 
 
 def evaluate(names, theta, *params, outside="nan"):

@@ -79,10 +79,15 @@ def test_kernels_match_the_50_digit_mechanism(family, p):
     design = _preset(family, p)
     iv = mechanism_interval(design)
     m = load(f"parametric_{family}")
-    lo, hi = m.interval(*_args(family, p))
-    # the interval (closed form or root solve) against the certified exact ends
-    tol = 1e-14 if m.CLOSED_FORM_INTERVAL else 1e-6
-    assert abs(float(lo) - float(iv.theta_minus)) <= tol and abs(float(hi) - float(iv.theta_plus)) <= tol
+    lo, hi, err_lo, err_hi, code = m.interval_with_errors(*_args(family, p))
+    # the interval (closed form or certified solve) against the certified exact ends, within the
+    # printed error bounds, which are small (parameters rounded to float64: ~1e-16 each)
+    assert code == 0 and max(err_lo, err_hi) <= 1e-10
+    assert abs(float(lo) - float(iv.theta_minus)) <= err_lo + 1e-15
+    assert abs(float(hi) - float(iv.theta_plus)) <= err_hi + 1e-15
+    solved = m.interval_solve(*_args(family, p))  # the solve on the closed-form families too
+    assert abs(float(solved[0]) - float(iv.theta_minus)) <= solved[2] + 1e-15
+    assert abs(float(solved[1]) - float(iv.theta_plus)) <= solved[3] + 1e-15
     rng = np.random.default_rng(abs(hash(family)) % 1000)
     fr = np.sort(rng.uniform(0.05, 0.95, 5))
     with mpmath.workdps(60):
@@ -178,26 +183,123 @@ def test_closed_form_interval_ends_are_exact(family, cases):
                 assert abs(mpmath.mpf(sp.N(value, 50)) - end.theta) < mpmath.mpf(10) ** -40
 
 
-def test_closed_forms_agree_with_the_root_solve_across_the_families():
+def test_closed_forms_agree_with_the_certified_solve_across_the_families():
     """The closed forms hold across the families (not only at the exact points above): the
-    bracketing solve, which knows nothing of them, finds the same ends. Its floor at the double
-    zeros of Delta (flat states) is ~ C sqrt(eps): <= 3e-6 measured here (docs/atlas/README.md)."""
+    certified solve, which knows nothing of them, finds the same ends within its error bounds,
+    also at the double zeros of Delta (the Miura's flat and fully folded states, the Eggbox's
+    fully folded state), where the earlier bracketing solve lost half the digits (~3e-6)."""
     rng = np.random.default_rng(3)
-    n = 600
+    n = 2000
     for family in ("miura", "eggbox"):
         m = load(f"parametric_{family}")
         P = [rng.uniform(0.3, 3, n), rng.uniform(0.3, 3, n), rng.uniform(0.3, np.pi - 0.3, n),
-             rng.uniform(0.1, np.pi - 0.1, n)]
+             rng.uniform(0.02, np.pi - 0.02, n)]
         lo, hi = m.interval(*P)
-        lo2, hi2 = m.interval_root_solve(*P)
+        lo2, hi2, err_lo, err_hi, code = m.interval_solve(*P)
         ok = m.validity(*P) == 0
-        assert ok.sum() > 0.9 * n
-        assert np.max(np.abs(lo - lo2)[ok]) < 1e-5 and np.max(np.abs(hi - hi2)[ok]) < 1e-5
-        assert np.median(np.abs(lo - lo2)[ok]) < 1e-7
+        assert ok.sum() > 0.9 * n and (code[ok] == 0).all()
+        assert (np.abs(lo - lo2)[ok] <= err_lo[ok]).all() and (np.abs(hi - hi2)[ok] <= err_hi[ok]).all()
+        assert np.max(np.abs(lo - lo2)[ok]) < 1e-14 and np.max(np.abs(hi - hi2)[ok]) < 1e-14
+        # the bounds grow with the noise model near fold -> pi (t1 x t3 -> 0 in the t2 construction)
+        assert np.max(err_lo[ok]) < 1e-7 and np.median(err_lo[ok]) < 1e-12
     m = load("parametric_eggbox_symmetric")
-    P = [rng.uniform(0.3, 3, n), rng.uniform(0.3, 3, n), rng.uniform(np.pi / 2 + 0.05, np.pi - 0.05, n)]
-    (lo, hi), (lo2, hi2) = m.interval(*P), m.interval_root_solve(*P)
-    assert np.max(np.abs(lo - lo2)) < 1e-5 and np.max(np.abs(hi - hi2)) < 1e-5
+    # up to the edge of validity alpha -> pi/2 (where the ends -> 0)
+    P = [rng.uniform(0.3, 3, n), rng.uniform(0.3, 3, n),
+         np.pi / 2 + np.concatenate([10.0 ** rng.uniform(-9, -1, n // 2), rng.uniform(0.05, np.pi / 2 - 0.05, n // 2)])]
+    (lo, hi), (lo2, hi2, err_lo, err_hi, code) = m.interval(*P), m.interval_solve(*P)
+    assert (code == 0).all()
+    assert (np.abs(lo - lo2) <= err_lo).all() and (np.abs(hi - hi2) <= err_hi).all()
+
+
+def test_eggbox_symmetric_closed_form_is_accurate_at_the_edge_of_validity():
+    """theta+ = acos(cot^2(alpha/2)) at 50 digits (mpmath, the printed form) against the kernel's
+    2 asin(sqrt(-cos(alpha)/(1 - cos(alpha)))) as alpha -> pi/2: relative error ~ eps, where
+    acos of the float argument would have an absolute error ~ sqrt(eps)."""
+    m = load("parametric_eggbox_symmetric")
+    for gap in (1e-2, 1e-5, 1e-8, 1e-11):
+        alpha = np.pi / 2 + gap
+        with mpmath.workdps(50):
+            a = mpmath.mpf(alpha)  # the float parameter, exactly
+            exact = mpmath.acos(mpmath.cot(a / 2) ** 2)
+        lo, hi, err_lo, err_hi, _ = m.interval_with_errors(1.0, 1.0, alpha)
+        assert abs(float(hi) - float(exact)) <= 4e-16 * float(exact) + 1e-300
+        assert abs(float(hi) - float(exact)) <= err_hi and abs(float(lo) - float(exact - mpmath.pi)) <= err_lo
+
+
+def _sector_float_design(p):
+    return from_sector_angles([sp.Float(p[k]) for k in ("a12", "a23", "a34", "a41")],
+                              [sp.Float(p[k]) for k in ("l1", "l2", "l3", "l4")], sp.Float(p["fold"]),
+                              branch=int(p["branch"]))
+
+
+def _sector_points(rng, n):
+    names = FAMILIES["sector_angles"].parameters
+    P = {k: rng.uniform(0.3, 2.8, n) for k in ("a12", "a23", "a34", "a41")}
+    P.update({k: rng.uniform(0.5, 2, n) for k in ("l1", "l2", "l3", "l4")})
+    P["fold"] = rng.uniform(0.02, np.pi - 0.02, n)
+    P["branch"] = rng.choice([-1.0, 1.0], n)
+    return names, P
+
+
+def test_sector_angles_certified_solve_against_the_60_digit_interval():
+    """Seeded random valid sector-angle designs, plus designs at and near double zeros of Delta
+    (Euclidean angle sums: flat states; a12 = a23 with a34 = a41: fully folded states; and the
+    same split by 1e-4 and 1e-7) and near the edges of validity (fold -> 0, pi): every end
+    within its printed error bound of the 60-digit ends of kinematics.interval_numeric on the
+    same float design (whose own bound is added), bounds <= 1e-8."""
+    m = load("parametric_sector_angles")
+    rng = np.random.default_rng(5)
+    names, P = _sector_points(rng, 400)
+    ok = m.validity(*[P[k] for k in names]) == 0
+    rows = [{k: float(P[k][i]) for k in names} for i in np.nonzero(ok)[0][:8]]
+    base = dict(l1=1.0, l2=1.3, l3=0.8, l4=1.1, branch=1.0)
+    a, b, c = 1.1, 1.7, 2.3
+    for split in (0.0, 1e-4, 1e-7):
+        rows.append({**base, "a12": a, "a23": b, "a34": c, "a41": 2 * np.pi - a - b - c + split, "fold": 0.6})
+        rows.append({**base, "a12": b, "a23": b + split, "a34": a, "a41": a, "fold": 0.9, "branch": -1.0})
+    rows += [{**base, "a12": a, "a23": b, "a34": c, "a41": 2 * np.pi - a - b - c, "fold": f, "branch": br}
+             for f, br in ((1e-3, 1.0), (np.pi - 1e-3, -1.0))]
+    args = [np.array([r[k] for r in rows]) for k in names]
+    assert (m.validity(*args) == 0).all()
+    lo, hi, err_lo, err_hi, code = m.interval_solve(*args)
+    assert (code == 0).all() and np.max(np.maximum(err_lo, err_hi)) <= 1e-8
+    for i, r in enumerate(rows):
+        iv = mechanism_interval(_sector_float_design(r))
+        for got, err, end in ((lo[i], err_lo[i], iv.minus), (hi[i], err_hi[i], iv.plus)):
+            assert abs(got - float(end.theta)) <= err + float(end.error_bound), (r, got, float(end.theta), err)
+
+
+def test_double_root_ends_of_sector_angles_are_as_accurate_as_the_closed_forms():
+    """Miura and Eggbox written as sector-angle designs: the ends are double zeros of Delta
+    (flat / fully folded), whose closed forms -fold, pi - fold the certified solve does not
+    know: agreement to 1e-14 across seeded random points (the bracketing solve: ~3e-6)."""
+    m = load("parametric_sector_angles")
+    rng = np.random.default_rng(9)
+    n = 1000
+    alpha, fold = rng.uniform(0.3, np.pi - 0.3, n), rng.uniform(0.02, np.pi - 0.02, n)
+    w, ell = rng.uniform(0.5, 2, n), rng.uniform(0.5, 2, n)
+    one = np.ones(n)
+    for angles, branch in (((alpha, alpha, np.pi - alpha, np.pi - alpha), one),
+                           ((alpha, alpha, alpha, alpha), -one)):
+        args = [*angles, w, ell, w, ell, fold, branch]
+        ok = m.validity(*args) == 0
+        lo, hi, err_lo, err_hi, code = m.interval_solve(*args)
+        assert ok.sum() > 0.8 * n and (code[ok] == 0).all()
+        assert np.max(np.abs(lo + fold)[ok]) < 1e-14 and np.max(np.abs(hi - (np.pi - fold))[ok]) < 1e-14
+        assert (np.abs(lo + fold)[ok] <= err_lo[ok]).all() and (np.abs(hi - (np.pi - fold))[ok] <= err_hi[ok]).all()
+
+
+def test_an_undecided_end_is_marked_with_a_reason_not_guessed(monkeypatch):
+    """Where the sign checks cannot decide (forced here: margins larger than any value), the
+    end is NaN with the reason, and the kernels give NaN there instead of a guess."""
+    m = load("parametric_sector_angles")
+    p = _args(*POINTS[7])
+    monkeypatch.setattr(m, "_MARGIN", 1e300)
+    lo, hi, err_lo, err_hi, code = m.interval_solve(*p)
+    assert np.isnan(lo) and np.isnan(hi) and code > 0
+    reason = str(m.interval_reasons(code))
+    assert reason.startswith("interval: a zero of ") and "cannot decide" in reason
+    assert np.isnan(m.nu(0.1, *p))
 
 
 def test_validity_reasons_are_the_design_layer_conditions():

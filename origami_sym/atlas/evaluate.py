@@ -2,7 +2,8 @@
 
 Everything per (design, theta) comes from the parametric generated kernels
 (``generated/parametric_<family>.py``, NumPy only): validity and the violated condition,
-the interval, nu, the signs of the Gauss curvature of pure bend and twist (eq:signGC), the
+the interval with the error bound of each end (certified solve for sector angles), nu, the
+signs of the Gauss curvature of pure bend and twist (eq:signGC), the
 bending moduli and the eigenvalues of K_u0/K_v0. Quantities the kernels do not have (any
 ``eval`` name, e.g. ``t1`` or ``K_u0``) and the optional expensive columns (``verify``,
 ``soft_mode``) are computed per design through the engine's ordinary paths; a design that
@@ -46,7 +47,7 @@ class EvalConfig:
         return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
-TABLE_VERSION = "1"
+TABLE_VERSION = "2"  # 2: theta_minus_error, theta_plus_error, certified interval ends
 
 
 def parameter_signature(family, point: dict) -> str:
@@ -82,8 +83,10 @@ def evaluate_chunk(config: EvalConfig, block: dict) -> dict:
     params = [np.broadcast_to(np.asarray(p, dtype=float), (n,)) for p in fam.values(block)]
     code = m.validity(*params)
     valid = code == 0
-    reason = m.reasons(code)
-    lo, hi = m.interval(*params)
+    lo, hi, err_lo, err_hi, interval_code = m.interval_with_errors(*params)
+    # a valid design whose interval end cannot be certified in float64 keeps valid = True, gets
+    # NaN ends (so no row is inside) and the reason in its rows
+    reason = np.where(code != 0, m.reasons(code), m.interval_reasons(interval_code))
     euclid = np.abs(m.reference(*params)["angle_sum"] - 2 * math.pi) <= _EUCLIDEAN_REL * 2 * math.pi
     thetas = [(float(t), math.nan) for t in config.theta] + [(None, float(f)) for f in config.theta_fraction]
     k = len(thetas)
@@ -107,6 +110,7 @@ def evaluate_chunk(config: EvalConfig, block: dict) -> dict:
     cols.update({
         "theta_index": np.tile(np.arange(k), n).astype(np.int64), "theta": th, "theta_fraction": frac,
         "valid": rep(valid), "reason": rep(reason).astype(str), "theta_minus": rep(lo), "theta_plus": rep(hi),
+        "theta_minus_error": rep(err_lo), "theta_plus_error": rep(err_hi),
         "inside": inside, "euclidean": rep(euclid) & rep(valid), "signature": rep(signature).astype(str),
         "design": rep(texts).astype(str),
     })

@@ -20,8 +20,8 @@ from origami_sym.errors import ParseError
 
 _CONSTANT_NAMES = {"pi", "E"}
 _FREE = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,31}")
-_RESERVED_COLUMNS = {"theta", "theta_fraction", "valid", "reason", "theta_minus", "theta_plus", "design",
-                     "signature", "error", "inside", "euclidean", "design_index", "theta_index"}
+_RESERVED_COLUMNS = {"theta", "theta_fraction", "valid", "reason", "theta_minus", "theta_plus", "theta_minus_error",
+                     "theta_plus_error", "design", "signature", "error", "inside", "euclidean", "design_index", "theta_index"}
 
 # builder -> (parametric family, {argument: default}); list arguments expand to several parameters
 _PRESETS = {

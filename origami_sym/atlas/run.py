@@ -153,6 +153,7 @@ def _summary(table, spec, out, figures, n_chunks, n_skipped, seconds_table, seco
         "family": spec.text, "parametric_family": spec.family, "free_parameters": list(spec.free),
         "designs": int(len(first)), "rows": int(len(table)), "valid": int(first["valid"].sum()),
         "invalid_by_reason": {str(k): int(v) for k, v in sorted(reasons.items())},
+        "uncertified_intervals": int((first["valid"] & (first["reason"] != "")).sum()),
         "failed_designs": failed, "chunks": n_chunks, "chunks_resumed": n_skipped,
         "table": str(out / "table.parquet"), "figures": [str(p) for p in figures],
         "seconds": {"table": round(seconds_table, 3), "total": round(seconds_total, 3)},

@@ -6,8 +6,9 @@
     origami-sym sweep "miura(alpha=A)" --param A=1.6,2.0 --theta 0.1 0.3 --quantity norm_u K_u0 --json
 
 Writes DIR/table.parquet (one row per design and theta: the free parameters by name, theta,
-theta_fraction, valid, reason, theta_minus, theta_plus, inside, euclidean, signature, design,
-nu, gauss_sign_bend, gauss_sign_twist, b_1..b_4, K_u0_eig_min/max, K_v0_eig_min/max, each
+theta_fraction, valid, reason, theta_minus, theta_plus, theta_minus_error, theta_plus_error
+(error bounds of the ends), inside, euclidean, signature, design, nu, gauss_sign_bend,
+gauss_sign_twist, b_1..b_4, K_u0_eig_min/max, K_v0_eig_min/max, each
 --quantity by its eval name, error; verify / soft_mode_energy / soft_mode_checks when asked),
 DIR/atlas.png/.svg (two or more free parameters), DIR/summary.json, DIR/chunks/ (per-chunk
 results, for --resume).

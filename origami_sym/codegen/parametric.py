@@ -6,7 +6,7 @@ documented argument order ``ARGUMENTS = ("theta", <family parameters>)`` (as PyD
 ODE functions take state, then parameters), vectorized over theta and parameters together
 (all arguments broadcast), plus the validity of each parameter point (the named conditions of
 :class:`~origami_sym.designs.design.Design`), the interval ends (closed forms for Miura and
-Eggbox, a bracketing root solve for sector angles) and the theta-free moduli. Nothing is
+Eggbox, the certified solve of the event structure for sector angles, with error bounds) and the theta-free moduli. Nothing is
 imported at run time but NumPy.
 
 Passes, as for the per-design modules: the family's straight-line program (with forward
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from origami_sym.codegen.parametric_families import FAMILIES, QUANTITY_DOC, REFERENCE_DOC, build
+from origami_sym.codegen.parametric_families import FAMILIES, QUANTITY_DOC, REFERENCE_DOC, STRUCTURE, build
 from origami_sym.codegen.parametric_runtime import RUNTIME
 
 PARAMETRIC_VERSION = "1.0"
@@ -97,6 +97,7 @@ def generate_parametric(family_name: str) -> ParametricModule:
     kernels.append(_kernel("_k_reference", prog, args, [out[r] for r in reference], printer))
     kernels.append(_kernel("_k_events", prog, args, [out[q] for q in ("V_123", "V_234", "V_341", "V_412", "delta_rel")],
                            printer))
+    kernels.append(_kernel("_k_structure", prog, args, [out[q] for q in STRUCTURE], printer))
     if family.interval is not None:
         kernels.append(_kernel("_k_interval", prog, args, [out["theta_minus"], out["theta_plus"]], printer))
     reasons = [m for m, _ in checks]
@@ -133,7 +134,9 @@ def generate_parametric(family_name: str) -> ParametricModule:
         "",
         "``validity(*parameters)``: 0 where the design is valid, else 1 + index into REASONS (the first",
         "violated condition, in the order Design validation checks them); ``interval(*parameters)``:",
-        "(theta-, theta+)" + (" in closed form;" if family.interval is not None else " by a bracketing root solve;"),
+        "(theta-, theta+)" + (" in closed form;" if family.interval is not None else " by the certified solve;"),
+        "``interval_with_errors(*parameters)``: the ends with their error bounds and the code of an",
+        "uncertified end (INTERVAL_REASONS); ``interval_solve``: the certified solve for any family.",
         "``reference(*parameters)``: theta-free values of the reference vertex. NumPy only.",
         '"""',
         "",
@@ -148,6 +151,7 @@ def generate_parametric(family_name: str) -> ParametricModule:
         f"CLOSED_FORM_INTERVAL = {family.interval is not None!r}",
         "REASONS = (\n" + "".join(f"    {r!r},\n" for r in reasons) + ")",
         f"_REFERENCE = {tuple(reference)!r}",
+        f"_STRUCTURE = {STRUCTURE!r}",
         f"_CHECKS = {tuple((m, n) for (m, _), n in zip(checks, margin_names))!r}",
         "",
         "",

@@ -33,7 +33,7 @@ class Family:
     name: str
     parameters: tuple  # argument order after theta
     description: str
-    vectors: Callable  # (program, params dict) -> (t1r, t2r, t3r, t4r), lengths (l1..l4), angle sum
+    vectors: Callable  # (program, params dict) -> (t1r..t4r), reference c^2, angle sum, noise of the data in eps
     checks: Callable  # params dict -> [(message, margin expr)]: violated where margin <= 0
     interval: Callable | None  # params dict -> (theta_minus, theta_plus) closed forms, None: root solve
     preset_call: str  # how the family's DESIGN text spells a point (for the docs and tests)
@@ -60,20 +60,27 @@ def _sector_vectors(prog, angles, lengths, fold, branch):
     c = prog.let("r_c", -branch * sp.sqrt(c2))
     n = cross(t1, t3)
     t2 = prog.vec("t2r", add(add(scale(a, t1), scale(b, t3)), scale(c, n)))
-    return (t1, t2, t3, t4), c2
+    # relative float64 noise of t2 in eps (the noise model of the certified interval solve): the
+    # rounding of a, b and c^2, amplified by the condition g11 g33/det of det = |t1 x t3|^2 and,
+    # for c, by 1/(2 h), h = |c| sqrt(det) the height of t2 over the plane of t1, t3
+    cond = g11 * g33 / det
+    in_plane = sp.Abs(a) * l1 + sp.Abs(b) * l3
+    c2_terms = l2 ** 2 + sp.Abs(a * rhs1) + sp.Abs(b * rhs3)
+    noise = prog.let("r_noise", 1 + cond * (in_plane + c2_terms / (2 * sp.sqrt(c2 * det))) / l2)
+    return (t1, t2, t3, t4), c2, noise
 
 
 def _miura_vectors(prog, p):
     alpha = p["alpha"]
-    ts, c2 = _sector_vectors(prog, (alpha, alpha, PI - alpha, PI - alpha), (p["w"], p["l"], p["w"], p["l"]),
-                             p["fold"], 1)
-    return ts, c2, 2 * PI
+    ts, c2, noise = _sector_vectors(prog, (alpha, alpha, PI - alpha, PI - alpha), (p["w"], p["l"], p["w"], p["l"]),
+                                    p["fold"], 1)
+    return ts, c2, 2 * PI, noise
 
 
 def _eggbox_vectors(prog, p):
     alpha = p["alpha"]
-    ts, c2 = _sector_vectors(prog, (alpha,) * 4, (p["w"], p["l"], p["w"], p["l"]), p["fold"], -1)
-    return ts, c2, 4 * alpha
+    ts, c2, noise = _sector_vectors(prog, (alpha,) * 4, (p["w"], p["l"], p["w"], p["l"]), p["fold"], -1)
+    return ts, c2, 4 * alpha, noise
 
 
 def _eggbox_symmetric_vectors(prog, p):
@@ -82,14 +89,14 @@ def _eggbox_symmetric_vectors(prog, p):
     z = sp.Integer(0)
     ts = ((w * sp_, z, w * cp), (z, l * sp_, -l * cp), (-w * sp_, z, w * cp), (z, -l * sp_, -l * cp))
     ts = tuple(prog.vec(f"t{i + 1}r", t) for i, t in enumerate(ts))
-    return ts, sp.Integer(1), 4 * alpha
+    return ts, sp.Integer(1), 4 * alpha, sp.Integer(1)
 
 
 def _sector_family_vectors(prog, p):
     angles = tuple(p[k] for k in ("a12", "a23", "a34", "a41"))
     lengths = tuple(p[k] for k in ("l1", "l2", "l3", "l4"))
-    ts, c2 = _sector_vectors(prog, angles, lengths, p["fold"], p["branch"])
-    return ts, c2, sum(angles)
+    ts, c2, noise = _sector_vectors(prog, angles, lengths, p["fold"], p["branch"])
+    return ts, c2, sum(angles), noise
 
 
 def _in_open(x, lo, hi, what):
@@ -133,9 +140,11 @@ def _fold_interval(p):
 
 
 def _eggbox_symmetric_interval(p):
-    # fold of the t4 crease in the symmetric state: cos = cot^2(alpha/2) (docs/atlas/README.md)
+    # fold of the t4 crease in the symmetric state: cos = cot^2(alpha/2) = (1 + c)/(1 - c)
+    # (docs/atlas/README.md), as 2 asin(sqrt((1 - cos)/2)) = 2 asin(sqrt(-c/(1 - c))): acos of an
+    # argument near 1 (alpha -> pi/2, the edge of validity) would lose half the digits
     c = sp.cos(p["alpha"])
-    plus = sp.acos((1 + c) / (1 - c))
+    plus = 2 * sp.asin(sp.sqrt(-c / (1 - c)))
     return plus - PI, plus
 
 
@@ -204,11 +213,49 @@ def dot4(a, b):
     return sum((x * y for x, y in zip(a, b)), sp.Integer(0))
 
 
+def _cross_sq(a, b):
+    n = cross(a, b)
+    return dot(n, n)  # |a x b|^2 without the cancellation of |a|^2 |b|^2 - (a.b)^2
+
+
+def _event_structure(prog, T, g, frame, out):
+    """Theta-free closed forms of every candidate interval end (Appendix A; docs/atlas/README.md,
+    Interval ends). x = t1.t3d = s_A0 + s_X cos(theta) + s_Y sin(theta) = s_A0 + s_R cos(theta - phi),
+    V_341 = |t4| s_R sin(theta - phi). Each other event is a value of x: V_123 = 0 (Delta = 0) at
+    x = (g12 g23 +- |t1 x t2||t2 x t3|)/g22; V_412 = 0 where t1 = p t4 + q t2d, so y = t2d.t4 is a
+    root of the Gram determinant of (t1, t2d, t4) and x = p g34 + q g23; V_234 = 0 where
+    t3d = p t4 + q t2d, y a root of the Gram determinant of (t2d, t3d, t4) and x = p g14 + q g12
+    (t2d.t1 = g12, t2d.t3d = g23, t3d.t4 = g34 and the lengths are invariants of the motion)."""
+    t1, t2, t3, t4 = T
+    a3, b3, c3 = frame
+    out["s_X"] = prog.let("s_X", dot(t1, a3))
+    out["s_Y"] = prog.let("s_Y", dot(t1, b3))
+    out["s_A0"] = prog.let("s_A0", dot(t1, c3))
+    out["s_R"] = prog.let("s_R", sp.sqrt(out["s_X"] ** 2 + out["s_Y"] ** 2))
+    n12, n23 = prog.let("s_n12", sp.sqrt(_cross_sq(t1, t2))), prog.let("s_n23", sp.sqrt(_cross_sq(t2, t3)))
+    n14, n34 = prog.let("s_n14", sp.sqrt(_cross_sq(t1, t4))), prog.let("s_n34", sp.sqrt(_cross_sq(t3, t4)))
+    for sign, tag in ((1, "plus"), (-1, "minus")):
+        out[f"ev_123_{tag}"] = prog.let(f"ev_123_{tag}", (g[1, 2] * g[2, 3] + sign * n12 * n23) / g[2, 2])
+        y = prog.let(f"s_y412_{tag}", (g[1, 2] * g[1, 4] + sign * n12 * n14) / g[1, 1])
+        det = prog.let(f"s_det412_{tag}", g[2, 2] * g[4, 4] - y ** 2)
+        p, q = (g[1, 4] * g[2, 2] - y * g[1, 2]) / det, (g[1, 2] * g[4, 4] - y * g[1, 4]) / det
+        out[f"ev_412_{tag}"] = prog.let(f"ev_412_{tag}", p * g[3, 4] + q * g[2, 3])
+        y = prog.let(f"s_y234_{tag}", (g[2, 3] * g[3, 4] + sign * n23 * n34) / g[3, 3])
+        det = prog.let(f"s_det234_{tag}", g[2, 2] * g[4, 4] - y ** 2)
+        p, q = (g[3, 4] * g[2, 2] - y * g[2, 3]) / det, (g[2, 3] * g[4, 4] - y * g[3, 4]) / det
+        out[f"ev_234_{tag}"] = prog.let(f"ev_234_{tag}", p * g[1, 4] + q * g[1, 2])
+
+
+# theta-free outputs of the event structure (the certified interval solve of the runtime)
+STRUCTURE = ("s_X", "s_Y", "s_A0", "s_R", "ref_scale", "s_noise", "ev_123_plus", "ev_123_minus", "ev_412_plus",
+             "ev_412_minus", "ev_234_plus", "ev_234_minus")
+
+
 def build(family: Family):
     """(program, outputs: name -> symbol) for ``family``."""
     params = {name: sp.Symbol(name, real=True) for name in family.parameters}
     prog = Program(THETA, params.values())
-    (t1, t2, t3, t4), ref_c2, angle_sum = family.vectors(prog, params)
+    (t1, t2, t3, t4), ref_c2, angle_sum, noise = family.vectors(prog, params)
     out = {}
     g = {}
     T = (t1, t2, t3, t4)
@@ -284,6 +331,8 @@ def build(family: Family):
     for name, (i, j) in (("K_u0", (1, 3)), ("K_v0", (2, 4))):
         lo, hi = _eig2(prog, name, out[f"b_{i}"], a_vec[i], Vk[i], out[f"b_{j}"], a_vec[j], Vk[j])
         out[f"{name}_eig_min"], out[f"{name}_eig_max"] = lo, hi
+    out["s_noise"] = noise
+    _event_structure(prog, T, g, (a3, b3, c3), out)
     if family.interval is not None:
         lo, hi = family.interval(params)
         out["theta_minus"] = prog.let("theta_minus", lo)

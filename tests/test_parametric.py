@@ -347,6 +347,19 @@ def test_validity_of_the_preset_edges():
         m.nu(3.0, 1, 1, 2.0, 0.5, outside="raise")  # theta beyond pi - fold
 
 
+def test_the_one_pass_kernels_give_the_single_kernels_values():
+    """evaluate() runs the smallest kernel holding every name (the four K eigenvalues in one pass,
+    else all quantities): the same assignments, so the same doubles as one kernel per name."""
+    m = load("parametric_sector_angles")
+    p = _args(*POINTS[8])
+    th = np.linspace(-0.3, 0.3, 11)
+    names = ["K_u0_eig_min", "K_u0_eig_max", "K_v0_eig_min", "K_v0_eig_max"]
+    for group in (names, names[1:3], ["nu", "K_v0_eig_max", "b_2"]):
+        got = m.evaluate(group, th, *p)
+        for n in group:
+            np.testing.assert_array_equal(got[n], m.evaluate([n], th, *p)[n])
+
+
 def test_kernels_broadcast_theta_and_parameters_together():
     m = load("parametric_miura")
     th = np.linspace(-0.2, 0.9, 7)[:, None]

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from origami_sym.codegen.parametric_families import FAMILIES, QUANTITY_DOC, REFERENCE_DOC, STRUCTURE, build
+from origami_sym.codegen.parametric_families import FAMILIES, QUANTITY_DOC, REFERENCE_DOC, STIFFNESS, STRUCTURE, build
 from origami_sym.codegen.parametric_runtime import RUNTIME
 
 PARAMETRIC_VERSION = "1.0"
@@ -93,6 +93,8 @@ def generate_parametric(family_name: str) -> ParametricModule:
     for q in quantities:
         kernels.append(_kernel(f"_k_{q}", prog, args, [out[q]], printer))
     kernels.append(_kernel("_k_all", prog, args, [out[q] for q in quantities], printer))
+    # the four K eigenvalues in one pass: the mechanism, the gauge frame and omega are shared
+    kernels.append(_kernel("_k_stiffness", prog, args, [out[q] for q in STIFFNESS], printer))
     reference = [*REFERENCE_DOC, *margin_names]
     kernels.append(_kernel("_k_reference", prog, args, [out[r] for r in reference], printer))
     kernels.append(_kernel("_k_events", prog, args, [out[q] for q in ("V_123", "V_234", "V_341", "V_412", "delta_rel")],
@@ -158,6 +160,7 @@ def generate_parametric(family_name: str) -> ParametricModule:
         *kernels,
         "",
         "_KERNELS = {" + ", ".join(f"{q!r}: _k_{q}" for q in quantities) + "}",
+        f"_GROUPS = (({STIFFNESS!r}, _k_stiffness), (QUANTITIES, _k_all))  # smallest first",
         f"_CLOSED_INTERVAL = {'_k_interval' if family.interval is not None else 'None'}",
         RUNTIME.rstrip("\n"),
         "",

@@ -199,18 +199,16 @@ REFERENCE_DOC = ("ref_V_123", "ref_V_234", "ref_V_341", "ref_V_412", "ref_c2", "
                  "angle_sum")
 
 
-def _eig2(prog, name, b_i, a_i, V_i, b_j, a_j, V_j):
-    """Nonzero eigenvalues of b_i a_i a_i^T/V_i^2 + b_j a_j a_j^T/V_j^2 (its 2x2 Gram matrix)."""
-    G11 = prog.let(f"{name}_G11", b_i * dot4(a_i, a_i) / V_i ** 2)
-    G22 = prog.let(f"{name}_G22", b_j * dot4(a_j, a_j) / V_j ** 2)
-    G12 = prog.let(f"{name}_G12", sp.sqrt(b_i * b_j) * dot4(a_i, a_j) / (V_i * V_j))
+def _eig2(prog, name, b_i, V_i, b_j, V_j, gram):
+    """Nonzero eigenvalues of b_i a_i a_i^T/V_i^2 + b_j a_j a_j^T/V_j^2 from the Gram entries
+    (a_i.a_i, a_j.a_j, a_i.a_j): those of its 2x2 Gram matrix."""
+    aa_i, aa_j, aa_ij = gram
+    G11 = prog.let(f"{name}_G11", b_i * aa_i / V_i ** 2)
+    G22 = prog.let(f"{name}_G22", b_j * aa_j / V_j ** 2)
+    G12 = prog.let(f"{name}_G12", sp.sqrt(b_i * b_j) * aa_ij / (V_i * V_j))
     mean = prog.let(f"{name}_mean", (G11 + G22) / 2)
     rad = prog.let(f"{name}_rad", sp.sqrt(((G11 - G22) / 2) ** 2 + G12 ** 2))
     return prog.let(f"{name}_eig_min", mean - rad), prog.let(f"{name}_eig_max", mean + rad)
-
-
-def dot4(a, b):
-    return sum((x * y for x, y in zip(a, b)), sp.Integer(0))
 
 
 def _cross_sq(a, b):
@@ -246,6 +244,8 @@ def _event_structure(prog, T, g, frame, out):
         out[f"ev_234_{tag}"] = prog.let(f"ev_234_{tag}", p * g[1, 4] + q * g[1, 2])
 
 
+# the outputs of the stiffness kernel (one pass for K_u0 and K_v0)
+STIFFNESS = ("K_u0_eig_min", "K_u0_eig_max", "K_v0_eig_min", "K_v0_eig_max")
 # theta-free outputs of the event structure (the certified interval solve of the runtime)
 STRUCTURE = ("s_X", "s_Y", "s_A0", "s_R", "ref_scale", "s_noise", "ev_123_plus", "ev_123_minus", "ev_412_plus",
              "ev_412_minus", "ev_234_plus", "ev_234_minus")
@@ -313,23 +313,37 @@ def build(family: Family):
     vdv = out["v_dot_dv"] = prog.let("v_dot_dv", -V234 * V412 / (n4 * V123))
     out["gauss_sign_bend"] = prog.let("gauss_sign_bend", sp.sign(-udu * vdv))
     out["gauss_sign_twist"] = prog.let("gauss_sign_twist", -1 + 0 * THETA)
-    # gauge frame (u along e1, u x v along e3): components t_i.e_k and their theta-derivatives
+    # K_u0 = b1 P1 + b3 P3, K_v0 = b2 P2 + b4 P4 (eq:stiffnessTensor), P_k = a_k a_k^T/V_k^2 with the
+    # 4-vectors a_k = (t_i x t_j, s.d(t)) in gauge-frame components (u along e1, u x v along e3).
+    # Their nonzero eigenvalues depend only on the Gram matrix of a_i, a_j, which is rotation
+    # invariant: the 3-vector parts from invariants of the motion (|t_i x t_j|^2 of adjacent
+    # creases, (t2 x t3).(t1 x t4) = g12 g34 - x y, (t3 x t4).(t2 x t1) = g23 g14 - x y with
+    # x = t1.t3d, y = t2d.t4), the 4th parts as s.t' + omega.(s x t) (the derivative of gauge
+    # components, omega the frame's angular velocity: omega.e1 = -e2.n'/|n|, omega.e2 = -e3.u'/|u|,
+    # omega.e3 = e2.u'/|u|, n = u x v), with t1' = t4' = 0: no derivative of the frame itself
     e1 = prog.vec("e1", scale(1 / norm_u, u))
     e3 = prog.vec("e3", scale(1 / A, nuv))
     e2 = prog.vec("e2", cross(e3, e1))
-    td = (t1, t2d, t3d, t4)
-    tg = [prog.vec(f"tg{i + 1}", tuple(dot(td[i], e) for e in (e1, e2, e3))) for i in range(4)]
-    dtg = [tuple(prog.d(c) for c in tg[i]) for i in range(4)]
-    a_vec = {
-        1: cross(tg[1], tg[2]) + (dot(tg[2], dtg[1]),),
-        3: cross(tg[0], tg[3]) + (-dot(tg[0], dtg[3]),),
-        2: cross(tg[2], tg[3]) + (dot(dtg[2], tg[3]),),
-        4: cross(tg[1], tg[0]) + (-dot(dtg[0], tg[1]),),
+    dt2 = tuple(prog.d(c) for c in t2d)
+    dt3 = tuple(prog.d(c) for c in t3d)
+    du = scale(-1, dt3)
+    dn = add(cross(du, v), cross(u, dt2))
+    w1, w2, w3 = (prog.let("omega_1", -dot(e2, dn) / A), prog.let("omega_2", -dot(e3, du) / norm_u),
+                  prog.let("omega_3", dot(e2, du) / norm_u))
+    omega = prog.vec("omega", add(add(scale(w1, e1), scale(w2, e2)), scale(w3, e3)))
+    fourth = {
+        1: prog.let("a1_3", dot(t3d, dt2) + dot(omega, cross(t3d, t2d))),
+        3: prog.let("a3_3", -dot(omega, cross(t1, t4))),
+        2: prog.let("a2_3", dot(omega, cross(t4, t3d))),
+        4: prog.let("a4_3", -dot(omega, cross(t2d, t1))),
     }
-    a_vec = {k: tuple(prog.let(f"a{k}_{c}", x) for c, x in enumerate(a)) for k, a in a_vec.items()}
+    y = prog.let("y24", dot(t2d, t4))
+    cross_sq = {k: prog.let(f"s_n{i}{j}_sq", _cross_sq(T[i - 1], T[j - 1]))
+                for k, (i, j) in {1: (2, 3), 2: (3, 4), 3: (1, 4), 4: (1, 2)}.items()}
     Vk = {1: V123, 2: V234, 3: V341, 4: V412}
-    for name, (i, j) in (("K_u0", (1, 3)), ("K_v0", (2, 4))):
-        lo, hi = _eig2(prog, name, out[f"b_{i}"], a_vec[i], Vk[i], out[f"b_{j}"], a_vec[j], Vk[j])
+    for name, (i, j), mixed in (("K_u0", (1, 3), g[1, 2] * g[3, 4] - x * y), ("K_v0", (2, 4), g[2, 3] * g[1, 4] - x * y)):
+        gram = (cross_sq[i] + fourth[i] ** 2, cross_sq[j] + fourth[j] ** 2, mixed + fourth[i] * fourth[j])
+        lo, hi = _eig2(prog, name, out[f"b_{i}"], Vk[i], out[f"b_{j}"], Vk[j], gram)
         out[f"{name}_eig_min"], out[f"{name}_eig_max"] = lo, hi
     out["s_noise"] = noise
     _event_structure(prog, T, g, (a3, b3, c3), out)

@@ -2,7 +2,7 @@
 
 It is kept here as the text of a Python module so that it is linted and read as code; the
 emitter (:mod:`origami_sym.codegen.parametric`) appends it after the kernels. It expects the
-module to define ``PARAMETERS``, ``QUANTITIES``, ``_KERNELS``, ``_k_all``, ``_k_reference``,
+module to define ``PARAMETERS``, ``QUANTITIES``, ``_KERNELS``, ``_GROUPS``, ``_k_reference``,
 ``_k_events``, ``_k_structure``, ``_STRUCTURE``, ``_CHECKS`` and ``_CLOSED_INTERVAL`` (a kernel
 or None).
 """
@@ -221,8 +221,9 @@ def evaluate(names, theta, *params, outside="nan"):
     shape, flat = _args(theta, params)
     if len(names) == 1:
         values = dict(zip(names, _blocked(_KERNELS[names[0]], flat, 1)))
-    else:
-        values = dict(zip(QUANTITIES, _blocked(_k_all, flat, len(QUANTITIES))))
+    else:  # the smallest kernel that has every name (one pass)
+        group, kernel = next((g, k) for g, k in _GROUPS if set(names) <= set(g))
+        values = dict(zip(group, _blocked(kernel, flat, len(group))))
     if outside != "ignore":
         lo, hi = interval(*(numpy.broadcast_to(p, shape) for p in params))
         th = flat[0].reshape(shape)

@@ -67,6 +67,27 @@ def test_sector_angle_rows_equal_eval(tmp_path):
         np.testing.assert_allclose(row["nu"], ref["nu"][0], rtol=1e-9)
 
 
+def test_sector_angle_rows_carry_certified_ends_or_a_reason(tmp_path, monkeypatch):
+    """Each row has the error bounds of its interval ends; where the float64 sign checks cannot
+    decide an end (forced: margins huge) the design stays valid, its ends are NaN, no row is
+    inside and the reason says why, counted in the summary: the sweep never guesses an end."""
+    from origami_sym.atlas.evaluate import parametric_module
+
+    family = "sector_angles(angles=[A, 2*pi/5, 2*pi/3, 3*pi/5], lengths=[1, 2, 1, 3/2], fold=pi/5)"
+    r = _run(tmp_path, family, ["A=1.3:1.8:3"], theta=[0.05])
+    t = r.table
+    assert t["valid"].all() and (t["reason"] == "").all() and t["inside"].all()
+    assert (t["theta_minus_error"] < 1e-10).all() and (t["theta_plus_error"] < 1e-10).all()
+    assert r.summary["uncertified_intervals"] == 0
+    monkeypatch.setattr(parametric_module("sector_angles"), "_MARGIN", 1e300)
+    r = _run(tmp_path, family, ["A=1.3:1.8:3"], name="forced", theta=[0.05])
+    t = r.table
+    assert t["valid"].all() and not t["inside"].any() and t["nu"].isna().all()
+    assert t["theta_minus"].isna().all() and t["theta_plus"].isna().all()
+    assert t["reason"].str.startswith("interval: a zero of ").all() and t["reason"].str.contains("cannot decide").all()
+    assert r.summary["uncertified_intervals"] == 3
+
+
 def test_the_miura_invariant_and_saddles_across_the_sweep(tmp_path):
     r = _run(tmp_path, "miura(l=L, w=W, alpha=A, fold=F)", ["L=0.7,1.6", "W=0.5,1.3", "A=0.5:2.6:5", "F=0.3:2.0:4"],
              theta_fraction=[0.1, 0.5, 0.93], quantities=["norm_u", "norm_v"])

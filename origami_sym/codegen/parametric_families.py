@@ -35,7 +35,7 @@ class Family:
     description: str
     vectors: Callable  # (program, params dict) -> (t1r..t4r), reference c^2, angle sum, noise of the data in eps
     checks: Callable  # params dict -> [(message, margin expr)]: violated where margin <= 0
-    interval: Callable | None  # params dict -> (theta_minus, theta_plus) closed forms, None: root solve
+    interval: Callable | None  # params dict -> (theta_minus, theta_plus) closed forms, None: the certified solve
     preset_call: str  # how the family's DESIGN text spells a point (for the docs and tests)
 
 
@@ -293,7 +293,7 @@ def build(family: Family):
     cb = prog.let("cb", (g[2, 3] * g[1, 1] - g[1, 2] * x) / D)
     c2 = prog.let("c2", (g[2, 2] - ca * g[1, 2] - cb * g[2, 3]) / D)
     out["delta"] = c2
-    out["delta_rel"] = prog.let("delta_rel", c2 * D / g[2, 2])  # dimensionless, for the root solve
+    out["delta_rel"] = prog.let("delta_rel", c2 * D / g[2, 2])  # dimensionless, for the sign checks of the solve
     branch = prog.let("branch_sign", sp.sign(refV["ref_V_123"]))
     cc = prog.let("cc", -branch * sp.sqrt(c2))
     t2d = prog.vec("t2d", add(add(scale(ca, t1), scale(cb, t3d)), scale(cc, cross(t1, t3d))))

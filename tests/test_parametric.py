@@ -161,6 +161,33 @@ def test_K_eigenvalues_and_moduli_match_the_tensor_graph_and_the_numeric_mechani
             np.testing.assert_allclose(got[f"b_{k + 1}"], b[k], rtol=1e-13)
 
 
+def test_K_eigenvalues_at_random_sector_designs_match_eq_stiffnessTensor():
+    """The Gram-invariant form (gauge-frame angular velocity, no frame derivatives) against
+    eq:stiffnessTensor assembled from the numeric mechanism's own t, t' in the gauge frame, at
+    seeded random valid sector-angle designs and thetas across their intervals."""
+    from origami_sym.tensors.bending import bending_moduli
+
+    m = load("parametric_sector_angles")
+    names, P = _sector_points(np.random.default_rng(21), 200)
+    ok = np.nonzero(m.validity(*[P[k] for k in names]) == 0)[0][:10]
+    assert len(ok) == 10
+    for i in ok:
+        p = {k: float(P[k][i]) for k in names}
+        args = [p[k] for k in names]
+        lo, hi = m.interval(*args)
+        th = lo + np.array([0.1, 0.35, 0.6, 0.9]) * (hi - lo)
+        design = _sector_float_design(p)
+        b = [float(sp.N(x, 30)) for x in bending_moduli(design.intrinsic_vectors)]
+        state = NumericMechanism(design.t_r).state(th)
+        got = m.evaluate(["K_u0_eig_min", "K_u0_eig_max", "K_v0_eig_min", "K_v0_eig_max"], th, *args)
+        assert all(np.isfinite(v).all() for v in got.values())
+        for name in ("K_u0", "K_v0"):
+            eig = np.linalg.eigvalsh(_K_from_state(state, b, name))
+            np.testing.assert_allclose(got[f"{name}_eig_max"], eig[:, 3], rtol=1e-9, err_msg=str(p))
+            np.testing.assert_allclose(got[f"{name}_eig_min"], eig[:, 2], rtol=1e-8, atol=1e-12 * eig[:, 3].max(),
+                                       err_msg=str(p))
+
+
 @pytest.mark.parametrize("family,cases", [
     ("miura", [dict(alpha=2 * pi / 3, fold=pi / 6), dict(alpha=pi / 4, fold=pi / 3),
                dict(alpha=3 * pi / 5, fold=sp.acos(sp.Rational(1, 3)))]),

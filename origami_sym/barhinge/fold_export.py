@@ -320,9 +320,14 @@ def _write(path, doc, warn):
     return path
 
 
-def write_fold(path, pattern, y, title="origami-sym pattern", clamped=None, model=None, warn=True):
-    """Write one state ``y`` of ``pattern`` as FOLD 1.2 (atomically, streamed)."""
-    return _write(path, _document(pattern, [(title, y)], title, False, clamped, model), warn)
+def write_fold(path, pattern, y, title="origami-sym pattern", clamped=None, model=None, warn=True, model_info=None):
+    """Write one state ``y`` of ``pattern`` as FOLD 1.2 (atomically, streamed). ``model_info``, a
+    dict of plain numbers, lists and strings, replaces ``file_origamisym:model`` (a caller that
+    records more than the model's exponents and Hessians, e.g. relax's fold convention)."""
+    doc = _document(pattern, [(title, y)], title, False, clamped, model)
+    if model_info is not None:
+        doc["file_origamisym:model"] = model_info
+    return _write(path, doc, warn)
 
 
 def write_fold_frames(path, pattern, states, title="origami-sym pattern", crease_pattern=True, clamped=None,

@@ -147,11 +147,9 @@ def export_fold(path, pattern, y, clamped, model_info, title):
     """FOLD 1.2 file of vertices y (origami_sym.barhinge.fold: the (i, j) labels of Fig:oridom and
     the clamped set per vertex), with the relaxation's model and fold convention as
     ``file_origamisym:model``; written atomically."""
-    from origami_sym.barhinge.fold import fold_document
+    from origami_sym.barhinge.fold_export import write_fold
 
-    doc = fold_document(pattern, y, title=title, clamped=np.asarray(clamped, dtype=bool))
-    doc["file_origamisym:model"] = model_info
-    atomic_write_text(pathlib.Path(path), json.dumps(doc))
+    write_fold(pathlib.Path(path), pattern, y, title=title, clamped=np.asarray(clamped, dtype=bool), model_info=model_info)
 
 
 def write_outputs(out, result, model_info):

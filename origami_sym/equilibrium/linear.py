@@ -47,14 +47,13 @@ NEEDS_ORDERING = ("cholmod-nd", "superlu-nd")  # solvers that take the nested-di
 
 
 def available(solver):
-    """True when the package behind ``solver`` imports."""
+    """True when the package behind ``solver`` is installed (found, not imported: the names come from
+    the fixed table EXTRAS, and finding a module runs none of its code)."""
     if solver not in EXTRAS:
         return solver in SOLVERS
-    try:
-        __import__(EXTRAS[solver][0])
-    except ImportError:
-        return False
-    return True
+    from importlib.util import find_spec
+
+    return find_spec(EXTRAS[solver][0]) is not None
 
 
 def check_solver(solver):

@@ -168,6 +168,17 @@ MOMENT_AXES = ("u0", "v0", "normal")
 
 
 # the scene-file validators, shared with the plate's scenes (which raise PlateError)
+def read_toml(path, error=SceneError):
+    """The tables of the TOML scene file ``path`` (parsed by tomllib: data only, nothing evaluated);
+    a missing file or invalid TOML is one ``error`` naming the file."""
+    try:
+        return tomllib.loads(pathlib.Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError as exc:
+        raise error(f"scene file {path} does not exist") from exc
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise error(f"scene file {path} is not valid TOML: {exc}") from exc
+
+
 def check_keys(table, allowed, where, error=SceneError):
     if not isinstance(table, dict):
         raise error(f"{where} must be a table, got {type(table).__name__}")
@@ -279,12 +290,7 @@ def load_scene_file(path):
     """Parse and check a TOML scene file; returns (ScenePlan, settings dict: design, levels, cells,
     model) - the vertex sets are checked against the pattern when the scene is built."""
     path = pathlib.Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as exc:
-        raise SceneError(f"scene file {path} does not exist") from exc
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SceneError(f"scene file {path} is not valid TOML: {exc}") from exc
+    data = read_toml(path)
     check_keys(data, TOP_KEYS, f"scene file {path.name}")
     settings = {}
     if "design" in data:

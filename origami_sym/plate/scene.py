@@ -25,12 +25,11 @@ from __future__ import annotations
 
 import math
 import pathlib
-import tomllib
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.equilibrium.scene import check_keys, finite_number, vector3
+from origami_sym.equilibrium.scene import check_keys, finite_number, read_toml, vector3
 from origami_sym.errors import PlateError
 
 BUILTIN = ("bend", "twist", "stretch", "recovery")
@@ -116,12 +115,7 @@ def _vector(value, where):
 
 def load_scene_file(path):
     path = pathlib.Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as exc:
-        raise PlateError(f"scene file {path} does not exist") from exc
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise PlateError(f"scene file {path} is not valid TOML: {exc}") from exc
+    data = read_toml(path, PlateError)
     _check_keys(data, TOP_KEYS, f"scene file {path.name}")
     settings = {k: data[k] for k in ("design", "levels", "cells") if k in data}
     clamps = []

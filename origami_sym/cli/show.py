@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from origami_sym.cli import interval as interval_command
 from origami_sym.cli.common import add_design, add_json, print_json
 
 
@@ -20,14 +21,9 @@ def run(args) -> int:
     from origami_sym import api
 
     api.check_quantity_names([args.quantity])
+    if args.quantity == "interval":  # its closed forms are the interval's ends: print as `interval` does
+        return interval_command.run(args)
     d = api.design(args.design)
-    if args.quantity == "interval":  # its closed forms are the interval's ends
-        interval = api.interval(d)
-        if args.json:
-            print_json({"design": api.design_summary(d), "interval": interval.as_dict()})
-        else:
-            print(interval.text())
-        return 0
     expr, radicals = api.closed_form(d, args.quantity)
     fmt = sp.latex if args.latex else sp.sstr
     if args.json:

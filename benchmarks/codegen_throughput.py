@@ -33,8 +33,6 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import pathlib  # noqa: E402
-import platform  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 
@@ -44,6 +42,8 @@ import sympy as sp  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+from machine import describe, summary  # noqa: E402
 
 from origami_sym.codegen import generator, load  # noqa: E402
 from origami_sym.codegen.accuracy import reference, relative_error  # noqa: E402
@@ -116,27 +116,6 @@ def mp_error(values, ref):
             den = mpmath.sqrt(sum(b ** 2 for b in np.ravel(r)))
             worst = max(worst, num / den)
         return float(worst)
-
-
-def machine():
-    def sh(cmd):
-        try:
-            return subprocess.run(cmd, shell=True, capture_output=True, text=True, timeout=10).stdout.strip()
-        except Exception:  # noqa: BLE001
-            return "?"
-
-    model = [ln.split(":", 1)[1].strip() for ln in sh("lscpu").splitlines() if ln.startswith("Model name")]
-    caches = [ln.strip() for ln in sh("lscpu").splitlines() if "cache" in ln.lower()]
-    return {
-        "cpu": model[0] if model else platform.processor(),
-        "nproc": str(os.cpu_count()),
-        "caches": "; ".join(" ".join(c.split()) for c in caches),
-        "python": platform.python_version(),
-        "numpy": np.__version__, "sympy": sp.__version__, "mpmath": mpmath.__version__,
-        "threads": ", ".join(f"{v}={os.environ.get(v)}" for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS",
-                                                                  "MKL_NUM_THREADS")),
-        "load": sh("cat /proc/loadavg"),
-    }
 
 
 def run(full=False, log=print):
@@ -236,11 +215,10 @@ LABELS = {"a": "(a) generated NumPy", "b": "(b) lambdify, no CSE", "c": "(c) lam
 
 def markdown(rows, gen_rows, info, seconds):
     L = ["# Benchmarks", "", "## Generated code vs. SymPy: K_u0 and K_v0 (`benchmarks/codegen_throughput.py`)", "",
-         f"Machine: {info['cpu']}, {info['nproc']} CPUs ({info['caches']}); Python {info['python']}, "
-         f"NumPy {info['numpy']}, SymPy {info['sympy']}, mpmath {info['mpmath']}; {info['threads']} "
-         "(NumPy's element-wise ufuncs are single-threaded: every rate is one core). "
-         f"Load average at the start: {info['load']} (a shared machine: rates are best-of-3 "
-         f"but still pessimistic). Run time {seconds:.0f} s.", "",
+         f"Machine: {summary(info)}; "
+         + ", ".join(f"{v}={os.environ.get(v)}" for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"))
+         + " (NumPy's element-wise ufuncs are single-threaded: every rate is one core; a shared machine: rates are "
+         f"best-of-3 but still pessimistic). Run time {seconds:.0f} s.", "",
          "Errors: max normwise relative error against the exact tower at 50 digits on interior angles "
          "(>= 1e-3 from the ends). Ratios: rate / rate of (a), same run.", "",
          "| design | K | method | values timed | theta values/s | ratio to (a) | max rel. error | generation (s) | note |",
@@ -269,7 +247,7 @@ def main(argv=None):
     p.add_argument("--full", action="store_true", help="also lambdify without CSE for the generic design")
     p.add_argument("--write", action="store_true", help="rewrite the generated section of benchmarks/RESULTS.md")
     args = p.parse_args(argv)
-    info = machine()
+    info = describe("numpy", "sympy", "mpmath")
     t0 = time.perf_counter()
     rows, gen_rows = run(full=args.full, log=lambda s: print(s, file=sys.stderr, flush=True))
     text = markdown(rows, gen_rows, info, time.perf_counter() - t0)

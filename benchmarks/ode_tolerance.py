@@ -12,12 +12,11 @@ Run: PYTHONPATH=. python3 benchmarks/ode_tolerance.py [--out benchmarks/ODE_TOLE
 from __future__ import annotations
 
 import argparse
-import os
-import platform
 import time
 
 import numpy as np
 import sympy as sp
+from machine import describe, summary
 
 from origami_sym.designs import eggbox, miura, vectors
 from origami_sym.surface.presets import compute_mode
@@ -31,17 +30,6 @@ MODES = (("Miura", miura, "mixed"), ("Eggbox", eggbox, "mixed"), ("generic", lam
 def _derivs(mode):
     c = mode.coeffs.evaluate(mode.fields["theta"])
     return (np.einsum("...ab,...b->...a", mode.R_eff, c.u), np.einsum("...ab,...b->...a", mode.R_eff, c.v))
-
-
-def machine():
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
-    except (OSError, StopIteration):
-        cpu = platform.processor() or "unknown"
-    import scipy
-
-    return (f"{cpu}, {os.cpu_count()} logical CPUs, {platform.system()} {platform.release()}, "
-            f"Python {platform.python_version()}, NumPy {np.__version__}, SciPy {scipy.__version__}")
 
 
 def main(argv=None):
@@ -70,7 +58,7 @@ def main(argv=None):
             })
             print(rows[-1])
     lines = ["# ODE tolerance vs accuracy (benchmarks/ode_tolerance.py)", "",
-             f"Machine: {machine()}.", "",
+             f"Machine: {summary(describe('numpy', 'scipy'))}.", "",
              f"Reference: the same modes at rtol = 1e-13; grid {args.n} x {args.n}; errors are max norms over the grid.",
              "`dy` is the error of the derivatives d_u0 y = R u, d_v0 y = R v; `nfev` counts right-hand-side "
              "evaluations (profile ODE + Pfaff system). Wall times are noisy: the 2-CPU machine was shared with "

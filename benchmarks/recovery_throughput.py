@@ -35,13 +35,13 @@ import functools
 import inspect
 import json
 import os
-import platform
 import resource
 import subprocess
 import sys
 import time
 
 import numpy as np
+from machine import describe
 
 STAGES = ("fields", "cell points", "assemble", "energies", "distance", "gaps", "reference", "other")
 
@@ -163,23 +163,6 @@ def worker(level, ansatz):
                                                      "E_str", "E_bend", "E_fold")}}))
 
 
-def machine():
-    import scipy
-
-    def run(cmd):
-        try:
-            return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.strip()
-        except (OSError, subprocess.CalledProcessError):
-            return "(unavailable)"
-
-    lscpu = [ln for ln in run(["lscpu"]).splitlines()
-             if ln.split(":")[0].strip() in ("Model name", "CPU(s)", "Thread(s) per core", "L2 cache", "L3 cache",
-                                             "Hypervisor vendor")]
-    return {"lscpu": lscpu, "free -g": run(["free", "-g"]).splitlines()[:2],
-            "python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
-            "mem_available_gib": _mem_available() / 2**30}
-
-
 def _gib(b):
     return b / 2**30
 
@@ -199,7 +182,7 @@ def main(argv=None):
     if args.worker is not None:
         worker(args.worker, args.ansatz)
         return
-    info = machine()
+    info = dict(describe("numpy", "scipy"), mem_available_gib=_mem_available() / 2**30)
     print("# machine:", json.dumps(info))
     print(f"{'k':>2} {'vertices':>10} {'wall s':>8} {'sys s':>6} {'vert/s':>9} {'peak GiB':>8} {'t/norm':>7}  "
           + " ".join(f"{s:>11}" for s in STAGES))

@@ -19,7 +19,6 @@ import argparse
 import json
 import os
 import pathlib
-import platform
 import random
 import resource
 import subprocess
@@ -27,6 +26,8 @@ import sys
 import tempfile
 import time
 from fractions import Fraction
+
+from machine import describe
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "results" / "verify_time.json"
@@ -86,21 +87,6 @@ def run_verify(design, cache):
     return wall, cpu, report
 
 
-def machine():
-    cpu = ""
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
-    except (OSError, StopIteration):
-        cpu = platform.processor()
-    import flint
-    import mpmath
-    import sympy
-
-    return {"nproc": os.cpu_count(), "cpu": cpu, "python": platform.python_version(),
-            "sympy": sympy.__version__, "python-flint": flint.__version__, "mpmath": mpmath.__version__,
-            "platform": platform.platform(), "load_average_at_start": list(os.getloadavg())}
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--random", type=int, default=2, help="number of seeded random generic designs")
@@ -110,7 +96,7 @@ def main(argv=None):
     designs = dict(DESIGNS, **random_designs(args.random))
     if args.only:
         designs = {k: v for k, v in designs.items() if k in args.only}
-    info = machine()
+    info = describe("sympy", "python-flint", "mpmath")
     rows = []
     for name, text in designs.items():
         with tempfile.TemporaryDirectory() as tmp:

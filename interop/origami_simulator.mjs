@@ -38,22 +38,23 @@ const DEG = 180 / Math.PI;
 // What is run on each file of write_files.py's set. stages: [fold percent, checkpoints] in turn:
 // the percent is set (null keeps the app's own, 60 % after start-up), the solver runs until the
 // total of steps at that percent reaches each checkpoint, and the state is read at each; shots:
-// a screenshot after the last checkpoint of a stage, by stage index; reference: our 3D state the
-// crease pattern folds to at 100 %.
+// [stage index, file name, view] screenshots after the last checkpoint of that stage, the view
+// set through the app's own View menu functions (camera along an axis, edges shown or hidden)
+// and its camera zoom (7 after start-up); reference: our 3D state the crease pattern folds to at 100 %.
 const CONVERGE = [1000, 3000, 10000, 20000];
 const PLAN = [
   { file: "small/crease_pattern.fold", reference: "small/reference.fold", stages: [[0.5, [3000]], [1, CONVERGE]],
-    shots: [null, "small_crease_pattern_100.png"] },
+    shots: [[1, "small_crease_pattern_100.png", {}]] },
   { file: "miura/crease_pattern_3.fold", reference: "miura/reference_3.fold", stages: [[0.5, [3000]], [1, CONVERGE]],
-    shots: ["miura_crease_pattern_3_50.png", "miura_crease_pattern_3_100.png"] },
+    shots: [[1, "miura_crease_pattern_3_100.png", { zoom: 3 }]] },
   { file: "miura/frames_3.fold", reference: "miura/reference_3.fold", stages: [[1, [3000]]] },
-  { file: "miura/reference_3.fold", stages: [[null, [1000, 3000]], [1, [1000, 5000]]],
-    shots: ["miura_reference_3_default_percent.png"] },
+  { file: "miura/reference_3.fold", stages: [[null, [1000, 3000]], [1, [1000, 5000]]] },
   { file: "miura/deformed_3.fold", stages: [[1, [1000, 5000]]] },
   { file: "eggbox/reference_3.fold", stages: [[1, [1000, 5000]]] },
   { file: "eggbox/deformed_3.fold", stages: [[1, [1000, 5000]]] },
   { file: "generic/bent.fold", stages: [[1, [1000, 5000]]] },
-  { file: "big/reference.fold", stages: [[1, [200]]], importTimeout: 3600e3, shots: ["big_reference_66049.png"] },
+  { file: "big/reference.fold", stages: [[1, [200]]], importTimeout: 3600e3,
+    shots: [[0, "big_reference_66049.png", { camera: "z", edges: false }]] },
 ];
 
 function parseArgs(argv) {
@@ -266,6 +267,18 @@ async function readTopology(page) {
   });
 }
 
+// The app's View menu (js/controls.js #cameraX ... #cameraIso, #edgesVisible) and camera zoom.
+async function setView(page, view) {
+  await page.evaluate(async ({ camera, edges, zoom }) => {
+    const axis = { x: () => globals.threeView.setCameraX(1), y: () => globals.threeView.setCameraY(1),
+      z: () => globals.threeView.setCameraZ(1), iso: () => globals.threeView.setCameraIso() };
+    if (camera) axis[camera]();
+    if (edges !== undefined) { globals.edgesVisible = edges; globals.model.updateEdgeVisibility(); }
+    if (zoom) { globals.threeView.camera.zoom = 7 * zoom; globals.threeView.camera.updateProjectionMatrix(); }
+    for (let i = 0; i < 3; i++) await new Promise((r) => requestAnimationFrame(r)); // drawn
+  }, view);
+}
+
 async function setPercentAndStep(page, percent, steps) {
   return page.evaluate(async ([p, n, batch]) => {
     if (p !== null && p !== undefined) { // what its fold-percent slider does (js/controls.js); null: keep the app's
@@ -298,6 +311,22 @@ function summarize(state, topo, base, ref, anglePercent) {
   return out;
 }
 
+// What the app draws (its index buffer) against the file's triangles: how many differ, and the
+// longest edge of a drawn triangle over the sheet's size (a wrapped index joins far vertices).
+function drawnTriangles(index, fileFaces, p) {
+  const longest = (f) => Math.max(...[[0, 1], [1, 2], [2, 0]].map(([a, b]) => Math.hypot(...sub(p[f[a]], p[f[b]]))));
+  let differing = 0, drawnMax = 0, fileMax = 0;
+  for (let i = 0; i < index.length; i += 3) {
+    const d = [index[i], index[i + 1], index[i + 2]];
+    const f = [fileFaces[i], fileFaces[i + 1], fileFaces[i + 2]];
+    if (d.some((x, k) => x !== f[k])) differing++;
+    drawnMax = Math.max(drawnMax, longest(d));
+    fileMax = Math.max(fileMax, longest(f));
+  }
+  const size = diameter(p);
+  return { triangles: index.length / 3, differing, longest_edge_over_size: drawnMax / size, file_longest_edge_over_size: fileMax / size };
+}
+
 function fileFacts(fold) {
   const counts = {};
   for (const a of fold.edges_assignment) counts[a] = (counts[a] || 0) + 1;
@@ -324,6 +353,7 @@ async function runOne(entry, opts) {
     const topo = await readTopology(page);
     const fileFaces = fold.faces_vertices.flat();
     const wrapped = topo.index.reduce((n, x, i) => n + (x !== fileFaces[i] ? 1 : 0), 0);
+    const drawn = drawnTriangles(topo.index, fileFaces, points(fold.vertices_coords.map((v) => (v.length === 2 ? [v[0], 0, v[1]] : v)).flat()));
     // the app's positions are the file's, centred and scaled by globals.scale (js/model.js sync)
     const state0 = await readState(page);
     state0.positions = state0.positions.map((x) => x / state0.scale);
@@ -340,16 +370,18 @@ async function runOne(entry, opts) {
         state.positions = state.positions.map((x) => x / state.scale);
         phases.push({ stage: k, steps_at_percent: total, seconds, ...summarize(state, topo, base, ref, state.fold_percent) });
       }
-      const shot = entry.shots?.[k];
-      if (shot && opts.shots) {
-        await page.screenshot({ path: path.join(opts.shots, shot) });
-        phases[phases.length - 1].screenshot = shot;
+      for (const [stage, name, view] of entry.shots || []) {
+        if (stage !== k || !opts.shots) continue;
+        await setView(page, view);
+        await page.screenshot({ path: path.join(opts.shots, name) });
+        (phases.at(-1).screenshots ??= []).push({ name, view });
       }
     }
     return {
       file: entry.file, bytes: fs.statSync(file).size, reference: entry.reference ?? null, file_facts: facts,
       import_seconds: imported.seconds, app: imported.app,
       index_entries_differing_from_file_faces: wrapped,
+      drawn_triangles: drawn,
       console_after_import: log.console.filter((c) => c.phase !== "load"),
       console_during_page_load: log.console.filter((c) => c.phase === "load").length,
       blocked_requests: [...new Set(log.blocked)],

@@ -7,7 +7,8 @@
 //   URL: a running Origami Simulator, served on loopback by you (this script downloads and builds
 //        nothing), e.g. http://127.0.0.1:8715/index.html;
 //   FOLD_DIR: from `python3 interop/write_files.py FOLD_DIR`;
-//   --only NAME: run only the plan entries whose file contains NAME (e.g. big/);
+//   --only NAME: run only the plan entries whose file contains NAME (e.g. big/); their results
+//        replace those of the same files in an existing RESULTS_JSON, the others are kept;
 //   --app-version: recorded as is in the JSON (e.g. the simulator's commit).
 // Environment: CHROMIUM (default /usr/bin/chromium).
 //
@@ -54,7 +55,9 @@ const PLAN = [
   { file: "eggbox/deformed_3.fold", stages: [[1, [1000, 5000]]] },
   { file: "generic/bent.fold", stages: [[1, [1000, 5000]]] },
   { file: "big/reference.fold", stages: [[1, [200]]], importTimeout: 3600e3,
-    shots: [[0, "big_reference_66049.png", { camera: "z", edges: false }]] },
+    shots: [[0, "big_reference_66049.png", {}],
+      [0, "big_reference_66049_face_on.png", { camera: "z", edges: false, zoom: 4 }],
+      [0, "big_reference_66049_normals.png", { camera: "z", edges: false, zoom: 4, colorMode: "normal" }]] },
 ];
 
 function parseArgs(argv) {
@@ -267,13 +270,14 @@ async function readTopology(page) {
   });
 }
 
-// The app's View menu (js/controls.js #cameraX ... #cameraIso, #edgesVisible) and camera zoom.
+// The app's View menu (js/controls.js #cameraX ... #cameraIso, #edgesVisible, colorMode) and camera zoom.
 async function setView(page, view) {
-  await page.evaluate(async ({ camera, edges, zoom }) => {
+  await page.evaluate(async ({ camera, edges, zoom, colorMode }) => {
     const axis = { x: () => globals.threeView.setCameraX(1), y: () => globals.threeView.setCameraY(1),
       z: () => globals.threeView.setCameraZ(1), iso: () => globals.threeView.setCameraIso() };
     if (camera) axis[camera]();
     if (edges !== undefined) { globals.edgesVisible = edges; globals.model.updateEdgeVisibility(); }
+    if (colorMode) { globals.colorMode = colorMode; globals.model.setMeshMaterial(); } // View > Mesh Material
     if (zoom) { globals.threeView.camera.zoom = 7 * zoom; globals.threeView.camera.updateProjectionMatrix(); }
     for (let i = 0; i < 3; i++) await new Promise((r) => requestAnimationFrame(r)); // drawn
   }, view);
@@ -378,7 +382,7 @@ async function runOne(entry, opts) {
       }
     }
     return {
-      file: entry.file, bytes: fs.statSync(file).size, reference: entry.reference ?? null, file_facts: facts,
+      file: entry.file, run_at: new Date().toISOString().slice(0, 16) + "Z", bytes: fs.statSync(file).size, reference: entry.reference ?? null, file_facts: facts,
       import_seconds: imported.seconds, app: imported.app,
       index_entries_differing_from_file_faces: wrapped,
       drawn_triangles: drawn,
@@ -405,6 +409,8 @@ async function main() {
     chromium: browserVersion, playwright_core: pkg.version, node: process.version, chromium_args: CHROMIUM_ARGS,
     step_batch: STEP_BATCH, files: [],
   };
+  const kept = opts.only && fs.existsSync(opts.results) ? JSON.parse(fs.readFileSync(opts.results, "utf8")).files : [];
+  const order = (f) => PLAN.findIndex((e) => e.file === f.file);
   for (const entry of plan) {
     const t0 = Date.now();
     try {
@@ -414,7 +420,8 @@ async function main() {
     }
     console.error(`${entry.file}: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
     const tmp = `${opts.results}.tmp`; // written after each file, atomically: a killed run keeps what it did
-    fs.writeFileSync(tmp, JSON.stringify(results, null, 1) + "\n");
+    const files = [...kept.filter((f) => !results.files.some((g) => g.file === f.file)), ...results.files];
+    fs.writeFileSync(tmp, JSON.stringify({ ...results, files: files.sort((a, b) => order(a) - order(b)) }, null, 1) + "\n");
     fs.renameSync(tmp, opts.results);
   }
 }

@@ -55,9 +55,7 @@ const PLAN = [
   { file: "eggbox/deformed_3.fold", stages: [[1, [1000, 5000]]] },
   { file: "generic/bent.fold", stages: [[1, [1000, 5000]]] },
   { file: "big/reference.fold", stages: [[1, [200]]], importTimeout: 3600e3,
-    shots: [[0, "big_reference_66049.png", {}],
-      [0, "big_reference_66049_face_on.png", { camera: "z", edges: false, zoom: 4 }],
-      [0, "big_reference_66049_normals.png", { camera: "z", edges: false, zoom: 4, colorMode: "normal" }]] },
+    shots: [[0, "big_reference_66049.png", {}]] },
 ];
 
 function parseArgs(argv) {
@@ -402,11 +400,46 @@ async function main() {
   const plan = PLAN.filter((e) => !opts.only || e.file.includes(opts.only));
   const probe = await chromium.launch({ executablePath: process.env.CHROMIUM || "/usr/bin/chromium", headless: true, args: CHROMIUM_ARGS });
   const browserVersion = probe.version();
+  const webgl = await (await probe.newPage()).evaluate(() => { // what WebGL the solver gets here
+    const gl = document.createElement("canvas").getContext("webgl");
+    if (!gl) return null;
+    const info = gl.getExtension("WEBGL_debug_renderer_info");
+    const medium = gl.getShaderPrecisionFormat(gl.FRAGMENT_SHADER, gl.MEDIUM_FLOAT);
+    // What a mediump float (the app's shaders' precision) really keeps: (1 + u) - 1 with u = 2^-12
+    // from a uniform (not folded at compile time) is u in float32 and 0 in float16; drawn * 4096.
+    const keeps = (precision) => {
+      const shader = (type, text) => { const sh = gl.createShader(type); gl.shaderSource(sh, text); gl.compileShader(sh); return sh; };
+      const prog = gl.createProgram();
+      gl.attachShader(prog, shader(gl.VERTEX_SHADER, "attribute vec2 p; void main() { gl_Position = vec4(p, 0.0, 1.0); }"));
+      gl.attachShader(prog, shader(gl.FRAGMENT_SHADER, `precision ${precision} float; uniform float u;
+        void main() { gl_FragColor = vec4(((1.0 + u) - 1.0) * 4096.0, 0.0, 0.0, 1.0); }`));
+      gl.linkProgram(prog);
+      gl.useProgram(prog);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 3, -1, -1, 3]), gl.STATIC_DRAW);
+      const p = gl.getAttribLocation(prog, "p");
+      gl.enableVertexAttribArray(p);
+      gl.vertexAttribPointer(p, 2, gl.FLOAT, false, 0, 0);
+      gl.uniform1f(gl.getUniformLocation(prog, "u"), 1 / 4096);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+      const px = new Uint8Array(4);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      return px[0] === 255;
+    };
+    return {
+      renderer: info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER),
+      OES_texture_float: !!gl.getExtension("OES_texture_float"),
+      fragment_mediump_float_precision_bits_reported: medium.precision, // 23: float32, 10: float16
+      mediump_keeps_2_to_minus_12: keeps("mediump"),
+      highp_keeps_2_to_minus_12: keeps("highp"),
+      max_texture_size: gl.getParameter(gl.MAX_TEXTURE_SIZE),
+    };
+  });
   await probe.close();
   const pkg = JSON.parse(fs.readFileSync(new URL("./node_modules/playwright-core/package.json", import.meta.url), "utf8"));
   const results = {
     date: new Date().toISOString().slice(0, 10), app_url: opts.url, app_version: opts.appVersion,
-    chromium: browserVersion, playwright_core: pkg.version, node: process.version, chromium_args: CHROMIUM_ARGS,
+    chromium: browserVersion, webgl, playwright_core: pkg.version, node: process.version, chromium_args: CHROMIUM_ARGS,
     step_batch: STEP_BATCH, files: [],
   };
   const kept = opts.only && fs.existsSync(opts.results) ? JSON.parse(fs.readFileSync(opts.results, "utf8")).files : [];

@@ -396,6 +396,11 @@ async function runOne(entry, opts) {
 
 async function main() {
   const opts = parseArgs(process.argv.slice(2));
+  const served = await fetch(opts.url).then((r) => r.ok && r.text()).catch(() => false);
+  if (!served || !served.includes("fileSelector")) { // the app's file input, which the driver uses
+    console.error(`no Origami Simulator answers at ${opts.url} (serve a checkout of it there first)`);
+    process.exit(2);
+  }
   if (opts.shots) fs.mkdirSync(opts.shots, { recursive: true });
   const plan = PLAN.filter((e) => !opts.only || e.file.includes(opts.only));
   const probe = await chromium.launch({ executablePath: process.env.CHROMIUM || "/usr/bin/chromium", headless: true, args: CHROMIUM_ARGS });

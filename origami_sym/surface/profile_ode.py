@@ -31,9 +31,9 @@ from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from origami_sym.errors import OrigamiSymError
+from origami_sym.surface import dop853
 from origami_sym.surface.coefficients import Coefficients, m_matrix
 from origami_sym.surface.theta_table import DEGREE
 from origami_sym.surface.theta_table import build as build_table
@@ -193,13 +193,25 @@ def _events(coeffs, theta0, margin, cfun, dfun, rel_tol):
     return evs, names
 
 
+def _solver(method):
+    """DOP853 (the default) is this package's own copy of SciPy's, to keep ``scipy.integrate`` (0.3-0.6 s
+    to import) off the soft-mode path; any other ``solve_ivp`` method is SciPy's."""
+    if method == "DOP853":
+        return dop853.solve
+    from scipy.integrate import solve_ivp
+
+    def solve(fun, t_span, y0, **options):
+        return solve_ivp(fun, t_span, y0, method=method, **options)
+
+    return solve
+
+
 def _integrate(rhs, y0, s_range, events, names, rtol, atol, method):
     pieces, nfev = [], 0
     for end in (s_range[1], s_range[0]):
         if end == 0:
             continue
-        sol = solve_ivp(rhs, (0.0, end), y0, method=method, rtol=rtol, atol=atol, dense_output=True,
-                        events=events)
+        sol = _solver(method)(rhs, (0.0, end), y0, rtol=rtol, atol=atol, dense_output=True, events=events)
         nfev += sol.nfev
         if sol.status == 1:
             k = next(i for i, t in enumerate(sol.t_events) if len(t))

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import chebyshev as npcheb
-from scipy.integrate import solve_ivp
 
+from origami_sym.surface import dop853
 from origami_sym.surface.profile_ode import SoftModeError
 
 
@@ -210,8 +210,7 @@ class FrameIntegrator:
         return rhs
 
     def _solve(self, rhs, Y0, t_end, t_eval=None, dense=False):
-        sol = solve_ivp(rhs, (0.0, t_end), Y0, method="DOP853", rtol=self.rtol, atol=self.atol,
-                        t_eval=t_eval, dense_output=dense)
+        sol = dop853.solve(rhs, (0.0, t_end), Y0, rtol=self.rtol, atol=self.atol, t_eval=t_eval, dense_output=dense)
         self.nfev += sol.nfev
         if sol.status != 0:
             raise SoftModeError(f"the Pfaff integration (eq:firstSurface1) failed: {sol.message}")
@@ -246,8 +245,6 @@ class FrameIntegrator:
         for sign in (1, -1):
             sel = np.where(sign * lam2 >= 0)[0] if sign == 1 else np.where(lam2 < 0)[0][::-1]
             tv = lam2[sel]
-            if sign == 1 and tv.size and tv[0] == 0:
-                pass
             sol = self._solve(rhs, B.ravel(), sign * 0.5, t_eval=tv)
             Y[:, sel, :] = sol.y.reshape(n1, 7, -1).transpose(0, 2, 1)
         x = dom.point(*np.meshgrid(xi, chi, indexing="ij"))

@@ -3,7 +3,8 @@
 Each case runs in a fresh interpreter and reads ``sys.modules`` afterwards: `origami-sym
 --help` needs no NumPy, SymPy, SciPy or Matplotlib; `eval` needs the algebra (SymPy parses the
 design) but neither SciPy nor Matplotlib; `soft-mode` draws its figure without pyplot, and
-`soft-mode --no-figure` without Matplotlib at all.
+`soft-mode --no-figure` without Matplotlib at all; `soft-mode` imports no SciPy (its DOP853 is
+origami_sym.surface.dop853).
 """
 
 from __future__ import annotations
@@ -63,6 +64,7 @@ def test_soft_mode_figure_without_pyplot_and_no_figure_without_matplotlib(tmp_pa
             "    assert main(['soft-mode', 'eggbox()', '--kind', 'mixed', '--n', '9', '9', '--out', {out!r}{extra}]) == 0")
     with_figure = loaded_after(base.format(out=str(tmp_path / "a"), extra=""))
     assert "matplotlib" in tops(with_figure) and "matplotlib.pyplot" not in with_figure
+    assert "scipy" not in tops(with_figure)  # the ODEs are integrated by origami_sym.surface.dop853
     assert (tmp_path / "a" / "mode.png").stat().st_size > 1000
     without = loaded_after(base.format(out=str(tmp_path / "b"), extra=", '--no-figure'"))
     assert "matplotlib" not in tops(without) and (tmp_path / "b" / "checks.json").exists()

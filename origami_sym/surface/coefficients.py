@@ -203,10 +203,9 @@ def _generated_module(design):
     """The generated module (origami_sym.codegen.load) of a bundled design, or None: the one whose
     header records this design's signature (origami_sym.designs.signature; reading the headers
     is cheaper than parsing every bundled design)."""
-    from origami_sym.codegen import load
-    from origami_sym.codegen.generator import BUNDLED
     from origami_sym.codegen.header import read_header
-    from origami_sym.codegen.loader import find
+    from origami_sym.codegen.loader import find, load
+    from origami_sym.codegen.spec import BUNDLED  # not via codegen.generator, which imports the whole generator
     from origami_sym.designs.signature import design_signature
 
     want = f"sha256:{design_signature(design)}"

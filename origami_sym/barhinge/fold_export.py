@@ -86,10 +86,25 @@ class _Mesh:
         return getattr(grid_topology(self.shape), self.name)
 
 
+def _labels_text(shape):
+    """The text of the (i, j) labels, [[-1,-1],[-1,0],...]: grid row r repeats the column labels
+    with the prefix i = r - 1, so it is joined from the column texts (orjson spends ~60 ns on
+    every row of a 2D array, 4x the time of its two numbers; the bytes are the same)."""
+    n1, n2 = shape
+    columns = [str(c - 1).encode() for c in range(n2)]
+    rows = []
+    for r in range(n1):
+        i = str(r - 1).encode()
+        rows.append(b"[" + i + b"," + (b"],[" + i + b",").join(columns) + b"]")
+    return b"[" + b",".join(rows) + b"]"
+
+
 @functools.lru_cache(maxsize=3)
 def _mesh_text(mesh):
     """The JSON text of one grid's three mesh arrays, kept for the files that follow (about 100 MB
     at a million vertices; the next grid replaces it)."""
+    if mesh.name == "labels":
+        return _labels_text(mesh.shape)
     buffer = io.BytesIO()
     _stream(buffer, mesh.array())
     return buffer.getvalue()
@@ -237,13 +252,36 @@ def fold_frames_document(pattern, states, title="origami-sym pattern", crease_pa
     return _plain(_document(pattern, list(states), title, crease_pattern, clamped, model))
 
 
+def _letters_text(codes):
+    """The text '"B","F",...' of one-letter strings with these code points, as orjson writes a
+    list of them, put together as a (n, 4) byte table instead of one str object per edge."""
+    table = np.empty((len(codes), 4), dtype=np.uint8)
+    table[:, 0] = table[:, 2] = ord('"')
+    table[:, 1] = codes
+    table[:, 3] = ord(",")
+    return memoryview(table.tobytes())[:-1]
+
+
+def _plain_letters(block):
+    """The code points of a 1D array of one-character strings that JSON writes as they are
+    (printable ASCII but the quote and the backslash), else None."""
+    if block.ndim != 1 or block.dtype != np.dtype("<U1") or not len(block):
+        return None
+    codes = np.ascontiguousarray(block).view(np.uint32)
+    plain = (codes >= 32) & (codes < 127) & (codes != ord('"')) & (codes != ord("\\"))
+    return codes if plain.all() else None
+
+
 def _array_text(block):
-    """JSON text (bytes) of the rows of a 1D/2D int, float or str array, without the outer
-    brackets. Numbers go through orjson's NumPy path (no Python objects per number); the
-    one-letter assignments through a list."""
+    """JSON text (bytes, or a view of them) of the rows of a 1D/2D int, float or str array,
+    without the outer brackets. Numbers go through orjson's NumPy path (no Python objects per
+    number); the one-letter assignments through :func:`_letters_text`, other strings a list."""
     if block.dtype.kind in "US":
-        return orjson.dumps(block.tolist())[1:-1]
-    return orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
+        codes = _plain_letters(block)
+        if codes is not None:
+            return _letters_text(codes)
+        return memoryview(orjson.dumps(block.tolist()))[1:-1]
+    return memoryview(orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY))[1:-1]
 
 
 def _stream(fh, value):
@@ -252,7 +290,9 @@ def _stream(fh, value):
     elif isinstance(value, np.ndarray):
         fh.write(b"[")
         for k in range(0, len(value), CHUNK):
-            fh.write((b"," if k else b"") + _array_text(value[k:k + CHUNK]))
+            if k:  # a separate write, not a concatenation: each chunk's text is copied once, into the file
+                fh.write(b",")
+            fh.write(_array_text(value[k:k + CHUNK]))
         fh.write(b"]")
     elif isinstance(value, dict):
         fh.write(b"{")

@@ -81,21 +81,43 @@ def _part(v, index):
     return [c[index] for c in v]
 
 
+_BLOCK_VALUES = 1 << 14  # vertices per block of grid rows (fastest of 2^11..2^16 at 513 x 513: 28 ms, whole grid 50 ms)
+
+
 def edge_angles(topology, y):
     """Signed dihedral angle (degrees, FOLD sign convention) of every edge of the grid for vertex
-    positions ``y`` (n1, n2, 3); 0 on boundary edges. Diagonals carry the panel bending."""
+    positions ``y`` (n1, n2, 3); 0 on boundary edges. Diagonals carry the panel bending.
+
+    The grid is taken a block of panel rows at a time (each block with the panel row before it,
+    for the edges between rows): the same operations on every element as on the whole grid at
+    once, so the same bits, but ~1.8x faster at 10^5-10^6 vertices, where whole-grid temporaries
+    no longer fit in the caches."""
     Y = np.ascontiguousarray(np.moveaxis(np.asarray(y, dtype=float), -1, 0))  # (3, n1, n2): ~2x faster than (..., 3)
-    x00, x10, x01, x11 = Y[:, :-1, :-1], Y[:, 1:, :-1], Y[:, :-1, 1:], Y[:, 1:, 1:]
-    n_tri1 = cross(x10 - x00, x01 - x00)
-    n_tri2 = cross(x11 - x10, x01 - x10)
     n1, n2 = topology.shape
     slots = np.zeros((n1, n2, 3))
-    # (r, c)-(r, c+1), interior rows: tri1 of panel (r, c) runs (r, c+1) -> (r, c), tri2 of (r-1, c) beside it
-    slots[1:-1, :-1, 0] = _signed_angle(Y[:, 1:-1, :-1] - Y[:, 1:-1, 1:], _part(n_tri1, np.s_[1:]),
-                                        _part(n_tri2, np.s_[:-1]))
-    # diagonal (r, c+1)-(r+1, c) (slot of its smaller index (r, c+1)): tri1 runs (r+1, c) -> (r, c+1)
-    slots[:-1, 1:, 1] = _signed_angle(x01 - x10, n_tri1, n_tri2)
-    # (r, c)-(r+1, c), interior columns: tri1 of (r, c) runs (r, c) -> (r+1, c), tri2 of (r, c-1) below it
-    slots[:-1, 1:-1, 2] = _signed_angle(Y[:, 1:, 1:-1] - Y[:, :-1, 1:-1], _part(n_tri1, np.s_[:, 1:]),
-                                        _part(n_tri2, np.s_[:, :-1]))
+    rows = max(1, _BLOCK_VALUES // n2)
+    for p0 in range(0, n1 - 1, rows):
+        p1 = min(p0 + rows, n1 - 1)
+        _block_angles(Y, slots, max(p0 - 1, 0), p0, p1)
     return np.degrees(slots[topology.mask])
+
+
+def _block_angles(Y, slots, q0, p0, p1):
+    """The slots of panel rows p0..p1-1 (normals from panel row q0 = p0 - 1, or 0, on)."""
+    n1 = Y.shape[1]
+    B = Y[:, q0:p1 + 1]  # vertex rows q0..p1
+    x00, x10, x01, x11 = B[:, :-1, :-1], B[:, 1:, :-1], B[:, :-1, 1:], B[:, 1:, 1:]
+    n_tri1 = cross(x10 - x00, x01 - x00)  # panel rows q0..p1-1
+    n_tri2 = cross(x11 - x10, x01 - x10)
+    k = p0 - q0  # panel row p0 within the block
+    # (r, c)-(r, c+1), interior rows r >= 1: tri1 of panel (r, c) runs (r, c+1) -> (r, c), tri2 of (r-1, c) beside it
+    r0, r1 = max(p0, 1), min(p1, n1 - 1)
+    if r1 > r0:
+        a, b = r0 - q0, r1 - q0
+        slots[r0:r1, :-1, 0] = _signed_angle(B[:, a:b, :-1] - B[:, a:b, 1:], _part(n_tri1, np.s_[a:b]),
+                                             _part(n_tri2, np.s_[a - 1:b - 1]))
+    # diagonal (r, c+1)-(r+1, c) (slot of its smaller index (r, c+1)): tri1 runs (r+1, c) -> (r, c+1)
+    slots[p0:p1, 1:, 1] = _signed_angle(x01[:, k:] - x10[:, k:], _part(n_tri1, np.s_[k:]), _part(n_tri2, np.s_[k:]))
+    # (r, c)-(r+1, c), interior columns: tri1 of (r, c) runs (r, c) -> (r+1, c), tri2 of (r, c-1) below it
+    slots[p0:p1, 1:-1, 2] = _signed_angle(B[:, k + 1:, 1:-1] - B[:, k:-1, 1:-1], _part(n_tri1, np.s_[k:, 1:]),
+                                          _part(n_tri2, np.s_[k:, :-1]))

@@ -18,9 +18,14 @@ flat crease pattern) and level k (l = 2^-k, the study's domain and bend mode), i
 Best of --repeat runs (the old writer: 1 run), wall and CPU seconds (user + system of this
 process: the cost, which other jobs on a shared machine change far less than the wall time);
 the mode's one-time setup (base line, auxiliary ODE) is done before the first level, as in
-benchmarks/RECOVERY.md. Load average (1 min) before and after each row.
+benchmarks/RECOVERY.md. Each timed write starts without the kept grid topology and mesh text
+and without the previous run's file (removed untimed: replacing a file frees the old one's
+pages, 0.2 s of system time at level 7, a cost of the earlier run). Load average (1, 5, 15 min)
+before and after each row.
 
     python3 benchmarks/fold_write.py [--levels 3 4 5 6 7] [--old-max 6] [--json out.json]
+    python3 benchmarks/fold_write.py --designs eggbox --levels 6 7 --old-max 0 --repeat 5   # < 1 min
+    python3 benchmarks/fold_write.py ... --tree /tmp/base    # the package of another checkout
 """
 
 from __future__ import annotations
@@ -31,6 +36,7 @@ import json
 import os
 import pathlib
 import platform
+import shutil
 import sys
 import tempfile
 import time
@@ -39,6 +45,8 @@ import numpy as np
 import orjson
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+if "--tree" in sys.argv[:-1]:  # before the imports below: time another checkout's package (a baseline)
+    ROOT = pathlib.Path(sys.argv[sys.argv.index("--tree") + 1]).resolve()
 sys.path.insert(0, str(ROOT))
 
 from origami_sym import api  # noqa: E402
@@ -129,11 +137,13 @@ def old_writer():
 
 
 # ---- measurement ----
-def _best(fn, repeat):
+def _best(fn, repeat, setup=None):
     """(best wall seconds, best CPU seconds of this process: user + system, which other jobs on
-    a shared machine barely change), the last result."""
+    a shared machine barely change), the last result; ``setup`` runs untimed before each run."""
     wall, cpu = [], []
     for _ in range(repeat):
+        if setup is not None:
+            setup()
         t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         wall.append(time.perf_counter() - t0)
@@ -148,11 +158,25 @@ def _cold():
     fold_export._mesh_text.cache_clear()
 
 
+def _fresh(*paths):
+    """Remove the previous run's output (untimed): replacing an existing file makes the kernel
+    free the old one's pages inside os.replace (0.2 s of system time for a 250 MB level-7 file),
+    a cost of the earlier run, not of writing; a study writes into a new directory."""
+    for path in paths:
+        if path.is_dir():
+            shutil.rmtree(path)
+        else:
+            path.unlink(missing_ok=True)
+
+
 def _writes(directory, k, arrays, label, repeat):
-    """Seconds for one file (the deformed state) and for the level's set of files, each from cold."""
+    """Seconds for one file (the deformed state) and for the level's set of files, each from cold
+    (no kept grid topology or mesh text) and into a directory without the previous run's files."""
     target = directory / "deformed.fold"
-    one, _ = _best(lambda: (_cold(), write_fold(target, arrays["pattern"], arrays["y"], warn=False)), repeat)
-    files, _ = _best(lambda: (_cold(), _write_fold(directory / "set", k, arrays, label)), repeat)
+    one = _best(lambda: write_fold(target, arrays["pattern"], arrays["y"], warn=False), repeat,
+                setup=lambda: (_cold(), _fresh(target)))[0]
+    files = _best(lambda: _write_fold(directory / "set", k, arrays, label), repeat,
+                  setup=lambda: (_cold(), _fresh(directory / "set")))[0]
     size = sum(p.stat().st_size for p in (directory / "set").iterdir())
     return one, files, size
 
@@ -180,7 +204,7 @@ def run(designs, levels, old_max, repeat):
         state = NumericMechanism(design).state(0.3)
         recover(mode, 2.0 ** -min(levels))  # the one-time setup (base line, auxiliary ODE), as in RECOVERY.md
         for k in levels:
-            load_before = os.getloadavg()[0]
+            load_before = list(os.getloadavg())
             recovery, r = _best(lambda: recover(mode, 2.0**-k, keep=True), repeat)
             arrays = r["arrays"]
             pattern = arrays["pattern"]
@@ -205,7 +229,7 @@ def run(designs, levels, old_max, repeat):
             if "old_file_s" in row:
                 row["old_over_new_file"] = row["old_file_s"][1] / row["file_s"][1]
                 row["old_over_new_set"] = row["old_set_s"][1] / row["set_s"][1]
-            row["load_average"] = [load_before, os.getloadavg()[0]]
+            row["load_average"] = [load_before, list(os.getloadavg())]
             rows.append(row)
             print(json.dumps(row), flush=True)
     return rows
@@ -227,10 +251,18 @@ def main(argv=None):
     parser.add_argument("--designs", nargs="+", default=["eggbox", "miura"], help="default: %(default)s")
     parser.add_argument("--levels", type=int, nargs="+", default=[3, 4, 5, 6, 7], help="default: %(default)s")
     parser.add_argument("--old-max", type=int, default=6, help="largest level for the old writer; default: %(default)s")
-    parser.add_argument("--repeat", type=int, default=3, help="best of this many runs; default: %(default)s")
+    parser.add_argument("--repeat", type=int, default=5, help="best of this many runs; default: %(default)s")
+    parser.add_argument("--tree", default=None, help="import origami_sym from this checkout (default: this one)")
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
-    result = {"machine": machine(), "rows": run(args.designs, args.levels, args.old_max, args.repeat)}
+    result = {"machine": machine(), "tree": str(ROOT), "rows": run(args.designs, args.levels, args.old_max, args.repeat)}
+    print(f"tree {ROOT}\n| design | level | vertices | recovery wall / CPU s | file wall / CPU s | file / recovery (CPU) | "
+          "set wall / CPU s | set / recovery | load (1, 5, 15 min) before -> after |\n|---|---|---|---|---|---|---|---|---|")
+    for r in result["rows"]:
+        print(f"| {r['design']} | {r['level']} | {r['vertices']:,} | {r['recovery_s'][0]:.3f} / {r['recovery_s'][1]:.3f} | "
+              f"{r['file_s'][0]:.3f} / {r['file_s'][1]:.3f} | {r['file_over_recovery']:.2f} | {r['set_s'][0]:.3f} / "
+              f"{r['set_s'][1]:.3f} | {r['set_over_recovery']:.2f} | "
+              f"{' '.join(f'{x:.1f}' for x in r['load_average'][0])} -> {' '.join(f'{x:.1f}' for x in r['load_average'][1])} |")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(result, indent=1) + "\n")
 

@@ -28,7 +28,6 @@ byte for byte the file).
 from __future__ import annotations
 
 import functools
-import io
 import math
 import os
 import pathlib
@@ -52,13 +51,15 @@ DEVELOPABLE_TOLERANCE = 1e-9  # |sum of sector angles - 2 pi| below which a desi
 
 
 def _assignments(kinds, angles):
-    out = np.full(len(kinds), "U")
-    out[kinds == BOUNDARY] = "B"
-    out[kinds == DIAGONAL] = "F"
+    """One-letter str array (dtype <U1), set as code points: masked writes of str elements
+    cost ~4x more at a million edges."""
+    codes = np.full(len(kinds), ord("U"), dtype=np.uint32)
+    codes[kinds == BOUNDARY] = ord("B")
+    codes[kinds == DIAGONAL] = ord("F")
     crease = kinds == CREASE
-    out[crease & (angles > 0)] = "V"
-    out[crease & (angles < 0)] = "M"
-    return out
+    codes[crease & (angles > 0)] = ord("V")
+    codes[crease & (angles < 0)] = ord("M")
+    return codes.view("<U1")
 
 
 def _finite_coordinates(y, shape, what):
@@ -99,15 +100,21 @@ def _labels_text(shape):
     return b"[" + b",".join(rows) + b"]"
 
 
+class _Pieces(list):
+    """Collects written text as the pieces it came in (a BytesIO would copy it twice more)."""
+
+    write = list.append
+
+
 @functools.lru_cache(maxsize=3)
 def _mesh_text(mesh):
-    """The JSON text of one grid's three mesh arrays, kept for the files that follow (about 100 MB
-    at a million vertices; the next grid replaces it)."""
+    """The JSON text of one of a grid's three mesh arrays, as a tuple of pieces, kept for the files
+    that follow (about 100 MB at a million vertices; the next grid replaces it)."""
     if mesh.name == "labels":
-        return _labels_text(mesh.shape)
-    buffer = io.BytesIO()
-    _stream(buffer, mesh.array())
-    return buffer.getvalue()
+        return (_labels_text(mesh.shape),)
+    pieces = _Pieces()
+    _stream(pieces, mesh.array())
+    return tuple(pieces)
 
 
 def _angles(topology, y, what):
@@ -286,7 +293,8 @@ def _array_text(block):
 
 def _stream(fh, value):
     if isinstance(value, _Mesh):
-        fh.write(_mesh_text(value))
+        for piece in _mesh_text(value):
+            fh.write(piece)
     elif isinstance(value, np.ndarray):
         fh.write(b"[")
         for k in range(0, len(value), CHUNK):

@@ -43,7 +43,8 @@ from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import FoldError
 from origami_sym.version import __version__
 
-CHUNK = 1 << 15  # array rows per orjson.dumps call when streaming (bounds the text held in memory)
+CHUNK = 1 << 14  # array rows per orjson.dumps call when streaming (bounds the text held in memory; 2^12-2^14 were
+# ~6 % faster than 2^15 and 25 % faster than 2^17 at a million vertices: the chunk stays in the caches)
 #: Origami Simulator stores vertex indices in 16-bit index arrays
 ORIGAMI_SIMULATOR_VERTEX_LIMIT = 65536
 ATTRIBUTES = ["manifold", "orientable", "noCuts", "noJoins"]

@@ -139,7 +139,17 @@ def _vander(x, deg):
     T_k = T_(k-1) (2x) - T_(k-2) on Python floats - bit for bit the same numbers, without a
     NumPy call per degree (the ODE right-hand sides ask for one point at a time)."""
     if x.size > _FEW_POINTS:  # contiguous along k, like the rows below: einsum then sums alike
-        return np.ascontiguousarray(npcheb.chebvander(x, deg))
+        # chebvander's recurrence, operation for operation (so its bits), written in place: its
+        # checks, temporaries and moveaxis were half the cost of a Pfaff right-hand side
+        v = np.empty((deg + 1, x.size))
+        v[0] = x * 0 + 1
+        if deg > 0:
+            x2 = 2 * x
+            v[1] = x
+            for i in range(2, deg + 1):
+                np.multiply(v[i - 1], x2, out=v[i])
+                np.subtract(v[i], v[i - 2], out=v[i])
+        return np.ascontiguousarray(v.T)
     V = np.empty((x.size, deg + 1))
     for j, xj in enumerate(x.tolist()):
         x2, row = 2.0 * xj, [1.0, xj]
@@ -166,12 +176,21 @@ def _chebyshev_sum(x, c):
 
 # -- quaternions ---------------------------------------------------------------------------------
 def quat_to_rot(q):
+    """The rotation matrices (..., 3, 3) of quaternions q (..., 4) = (w, x, y, z), normalised
+    first (entries written into one array: the nested np.stack cost more than the arithmetic)."""
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
+    R = np.empty(q.shape[:-1] + (3, 3))
+    R[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    R[..., 0, 1] = 2 * (x * y - w * z)
+    R[..., 0, 2] = 2 * (x * z + w * y)
+    R[..., 1, 0] = 2 * (x * y + w * z)
+    R[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    R[..., 1, 2] = 2 * (y * z - w * x)
+    R[..., 2, 0] = 2 * (x * z - w * y)
+    R[..., 2, 1] = 2 * (y * z + w * x)
+    R[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return R
 
 
 def _qmul_pure(q, om):

@@ -51,13 +51,13 @@ ATTRIBUTES = ["manifold", "orientable", "noCuts", "noJoins"]
 DEVELOPABLE_TOLERANCE = 1e-9  # |sum of sector angles - 2 pi| below which a design is developable
 
 
-def _assignments(kinds, angles):
+def _assignments(kinds, angles, crease=None, diagonal=None):
     """One-letter str array (dtype <U1), set as code points: masked writes of str elements
-    cost ~4x more at a million edges."""
+    cost ~4x more at a million edges. ``crease``, ``diagonal``: the masks, if the caller has them."""
+    crease = kinds == CREASE if crease is None else crease
     codes = np.full(len(kinds), ord("U"), dtype=np.uint32)
     codes[kinds == BOUNDARY] = ord("B")
-    codes[kinds == DIAGONAL] = ord("F")
-    crease = kinds == CREASE
+    codes[kinds == DIAGONAL if diagonal is None else diagonal] = ord("F")
     codes[crease & (angles > 0)] = ord("V")
     codes[crease & (angles < 0)] = ord("M")
     return codes.view("<U1")
@@ -130,11 +130,12 @@ def _angles(topology, y, what):
 def folded_frame(topology, y, title):
     """Frame properties of a 3D state ``y`` (n1, n2, 3) (arrays stay NumPy)."""
     angles = _angles(topology, y, title)
-    fold = np.where(topology.kinds == CREASE, angles, 0.0)
-    bend = np.where(topology.kinds == DIAGONAL, angles, 0.0)
+    crease, diagonal = topology.kinds == CREASE, topology.kinds == DIAGONAL
+    fold = np.where(crease, angles, 0.0)
+    bend = np.where(diagonal, angles, 0.0)
     return {"frame_title": title, "frame_classes": ["foldedForm"], "frame_attributes": ["3D"] + ATTRIBUTES,
             "vertices_coords": y.reshape(-1, 3),
-            "edges_assignment": _assignments(topology.kinds, fold), "edges_foldAngle": fold,
+            "edges_assignment": _assignments(topology.kinds, fold, crease, diagonal), "edges_foldAngle": fold,
             "edges_origamisym:bendAngle": bend}
 
 

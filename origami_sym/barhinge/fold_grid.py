@@ -99,7 +99,8 @@ def edge_angles(topology, y):
     for p0 in range(0, n1 - 1, rows):
         p1 = min(p0 + rows, n1 - 1)
         _block_angles(Y, slots, max(p0 - 1, 0), p0, p1)
-    return np.degrees(slots[topology.mask])
+    angles = slots[topology.mask]
+    return np.degrees(angles, out=angles)
 
 
 def _block_angles(Y, slots, q0, p0, p1):

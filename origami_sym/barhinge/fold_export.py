@@ -52,8 +52,8 @@ DEVELOPABLE_TOLERANCE = 1e-9  # |sum of sector angles - 2 pi| below which a desi
 
 
 def _assignments(kinds, angles, crease=None, diagonal=None):
-    """One-letter str array (dtype <U1), set as code points: masked writes of str elements
-    cost ~4x more at a million edges. ``crease``, ``diagonal``: the masks, if the caller has them."""
+    """One-letter str array (dtype <U1), set as code points (uint32 viewed as <U1, which the text
+    path reads back without conversion). ``crease``, ``diagonal``: the masks, if the caller has them."""
     crease = kinds == CREASE if crease is None else crease
     codes = np.full(len(kinds), ord("U"), dtype=np.uint32)
     codes[kinds == BOUNDARY] = ord("B")

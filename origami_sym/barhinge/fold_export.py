@@ -28,7 +28,6 @@ byte for byte the file).
 from __future__ import annotations
 
 import functools
-import io
 import math
 import os
 import pathlib
@@ -44,21 +43,24 @@ from origami_sym.barhinge.pattern import Pattern
 from origami_sym.errors import FoldError
 from origami_sym.version import __version__
 
-CHUNK = 1 << 15  # array rows per orjson.dumps call when streaming (bounds the text held in memory)
+CHUNK = 1 << 14  # array rows per orjson.dumps call when streaming (bounds the text held in memory; 2^12-2^14 were
+# ~6 % faster than 2^15 and 25 % faster than 2^17 at a million vertices: the chunk stays in the caches)
 #: Origami Simulator stores vertex indices in 16-bit index arrays
 ORIGAMI_SIMULATOR_VERTEX_LIMIT = 65536
 ATTRIBUTES = ["manifold", "orientable", "noCuts", "noJoins"]
 DEVELOPABLE_TOLERANCE = 1e-9  # |sum of sector angles - 2 pi| below which a design is developable
 
 
-def _assignments(kinds, angles):
-    out = np.full(len(kinds), "U")
-    out[kinds == BOUNDARY] = "B"
-    out[kinds == DIAGONAL] = "F"
-    crease = kinds == CREASE
-    out[crease & (angles > 0)] = "V"
-    out[crease & (angles < 0)] = "M"
-    return out
+def _assignments(kinds, angles, crease=None, diagonal=None):
+    """One-letter str array (dtype <U1), set as code points (uint32 viewed as <U1, which the text
+    path reads back without conversion). ``crease``, ``diagonal``: the masks, if the caller has them."""
+    crease = kinds == CREASE if crease is None else crease
+    codes = np.full(len(kinds), ord("U"), dtype=np.uint32)
+    codes[kinds == BOUNDARY] = ord("B")
+    codes[kinds == DIAGONAL if diagonal is None else diagonal] = ord("F")
+    codes[crease & (angles > 0)] = ord("V")
+    codes[crease & (angles < 0)] = ord("M")
+    return codes.view("<U1")
 
 
 def _finite_coordinates(y, shape, what):
@@ -86,13 +88,34 @@ class _Mesh:
         return getattr(grid_topology(self.shape), self.name)
 
 
+def _labels_text(shape):
+    """The text of the (i, j) labels, [[-1,-1],[-1,0],...]: grid row r repeats the column labels
+    with the prefix i = r - 1, so it is joined from the column texts (orjson spends ~60 ns on
+    every row of a 2D array, 4x the time of its two numbers; the bytes are the same)."""
+    n1, n2 = shape
+    columns = [str(c - 1).encode() for c in range(n2)]
+    rows = []
+    for r in range(n1):
+        i = str(r - 1).encode()
+        rows.append(b"[" + i + b"," + (b"],[" + i + b",").join(columns) + b"]")
+    return b"[" + b",".join(rows) + b"]"
+
+
+class _Pieces(list):
+    """Collects written text as the pieces it came in (a BytesIO would copy it twice more)."""
+
+    write = list.append
+
+
 @functools.lru_cache(maxsize=3)
 def _mesh_text(mesh):
-    """The JSON text of one grid's three mesh arrays, kept for the files that follow (about 100 MB
-    at a million vertices; the next grid replaces it)."""
-    buffer = io.BytesIO()
-    _stream(buffer, mesh.array())
-    return buffer.getvalue()
+    """The JSON text of one of a grid's three mesh arrays, as a tuple of pieces, kept for the files
+    that follow (about 100 MB at a million vertices; the next grid replaces it)."""
+    if mesh.name == "labels":
+        return (_labels_text(mesh.shape),)
+    pieces = _Pieces()
+    _stream(pieces, mesh.array())
+    return tuple(pieces)
 
 
 def _angles(topology, y, what):
@@ -107,11 +130,12 @@ def _angles(topology, y, what):
 def folded_frame(topology, y, title):
     """Frame properties of a 3D state ``y`` (n1, n2, 3) (arrays stay NumPy)."""
     angles = _angles(topology, y, title)
-    fold = np.where(topology.kinds == CREASE, angles, 0.0)
-    bend = np.where(topology.kinds == DIAGONAL, angles, 0.0)
+    crease, diagonal = topology.kinds == CREASE, topology.kinds == DIAGONAL
+    fold = np.where(crease, angles, 0.0)
+    bend = np.where(diagonal, angles, 0.0)
     return {"frame_title": title, "frame_classes": ["foldedForm"], "frame_attributes": ["3D"] + ATTRIBUTES,
             "vertices_coords": y.reshape(-1, 3),
-            "edges_assignment": _assignments(topology.kinds, fold), "edges_foldAngle": fold,
+            "edges_assignment": _assignments(topology.kinds, fold, crease, diagonal), "edges_foldAngle": fold,
             "edges_origamisym:bendAngle": bend}
 
 
@@ -237,22 +261,48 @@ def fold_frames_document(pattern, states, title="origami-sym pattern", crease_pa
     return _plain(_document(pattern, list(states), title, crease_pattern, clamped, model))
 
 
+def _letters_text(codes):
+    """The text '"B","F",...' of one-letter strings with these code points, as orjson writes a
+    list of them, put together as a (n, 4) byte table instead of one str object per edge."""
+    table = np.empty((len(codes), 4), dtype=np.uint8)
+    table[:, 0] = table[:, 2] = ord('"')
+    table[:, 1] = codes
+    table[:, 3] = ord(",")
+    return memoryview(table.tobytes())[:-1]
+
+
+def _plain_letters(block):
+    """The code points of a 1D array of one-character strings that JSON writes as they are
+    (printable ASCII but the quote and the backslash), else None."""
+    if block.ndim != 1 or block.dtype != np.dtype("<U1") or not len(block):
+        return None
+    codes = np.ascontiguousarray(block).view(np.uint32)
+    plain = (codes >= 32) & (codes < 127) & (codes != ord('"')) & (codes != ord("\\"))
+    return codes if plain.all() else None
+
+
 def _array_text(block):
-    """JSON text (bytes) of the rows of a 1D/2D int, float or str array, without the outer
-    brackets. Numbers go through orjson's NumPy path (no Python objects per number); the
-    one-letter assignments through a list."""
+    """JSON text (bytes, or a view of them) of the rows of a 1D/2D int, float or str array,
+    without the outer brackets. Numbers go through orjson's NumPy path (no Python objects per
+    number); the one-letter assignments through :func:`_letters_text`, other strings a list."""
     if block.dtype.kind in "US":
-        return orjson.dumps(block.tolist())[1:-1]
-    return orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
+        codes = _plain_letters(block)
+        if codes is not None:
+            return _letters_text(codes)
+        return memoryview(orjson.dumps(block.tolist()))[1:-1]
+    return memoryview(orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY))[1:-1]
 
 
 def _stream(fh, value):
     if isinstance(value, _Mesh):
-        fh.write(_mesh_text(value))
+        for piece in _mesh_text(value):
+            fh.write(piece)
     elif isinstance(value, np.ndarray):
         fh.write(b"[")
         for k in range(0, len(value), CHUNK):
-            fh.write((b"," if k else b"") + _array_text(value[k:k + CHUNK]))
+            if k:  # a separate write, not a concatenation: each chunk's text is copied once, into the file
+                fh.write(b",")
+            fh.write(_array_text(value[k:k + CHUNK]))
         fh.write(b"]")
     elif isinstance(value, dict):
         fh.write(b"{")

@@ -10,6 +10,9 @@ computes them, so that a mode takes the same steps and gives the same numbers bi
 (tests/test_dop853.py runs both on the soft-mode systems and on problems with events). The
 independent cross-check of the Pfaff integration, ``surface/fields1d.py``, keeps SciPy's integrator.
 
+A port of SciPy's ``scipy/integrate/_ivp`` DOP853 and its C ``brentq``: BSD-3-Clause, Copyright (c)
+2001-2002 Enthought, Inc. 2003-2024, SciPy Developers; its notice is at the end of this file.
+
 Reference: E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential Equations I:
 Nonstiff Problems", Sec. II.4 (initial step), II.6 (dense output), II.10 (DOP853).
 """
@@ -389,3 +392,37 @@ def solve(fun, t_span, y0, *, rtol=1e-3, atol=1e-6, dense_output=False, t_eval=N
 
 
 __all__ = ["DenseStep", "Result", "Solution", "brentq", "solve"]
+
+# SciPy's license, which applies to the parts of this module and of dop853_tableau.py that follow
+# scipy/integrate/_ivp (rk.py, dop853_coefficients.py, common.py, ivp.py) and scipy/optimize's brentq.c:
+#
+# Copyright (c) 2001-2002 Enthought, Inc. 2003-2024, SciPy Developers.
+# All rights reserved.
+#
+# Redistribution and use in source and binary forms, with or without
+# modification, are permitted provided that the following conditions
+# are met:
+#
+# 1. Redistributions of source code must retain the above copyright
+#    notice, this list of conditions and the following disclaimer.
+#
+# 2. Redistributions in binary form must reproduce the above
+#    copyright notice, this list of conditions and the following
+#    disclaimer in the documentation and/or other materials provided
+#    with the distribution.
+#
+# 3. Neither the name of the copyright holder nor the names of its
+#    contributors may be used to endorse or promote products derived
+#    from this software without specific prior written permission.
+#
+# THIS SOFTWARE IS PROVIDED BY THE COPYRIGHT HOLDERS AND CONTRIBUTORS
+# "AS IS" AND ANY EXPRESS OR IMPLIED WARRANTIES, INCLUDING, BUT NOT
+# LIMITED TO, THE IMPLIED WARRANTIES OF MERCHANTABILITY AND FITNESS FOR
+# A PARTICULAR PURPOSE ARE DISCLAIMED. IN NO EVENT SHALL THE COPYRIGHT
+# OWNER OR CONTRIBUTORS BE LIABLE FOR ANY DIRECT, INDIRECT, INCIDENTAL,
+# SPECIAL, EXEMPLARY, OR CONSEQUENTIAL DAMAGES (INCLUDING, BUT NOT
+# LIMITED TO, PROCUREMENT OF SUBSTITUTE GOODS OR SERVICES; LOSS OF USE,
+# DATA, OR PROFITS; OR BUSINESS INTERRUPTION) HOWEVER CAUSED AND ON ANY
+# THEORY OF LIABILITY, WHETHER IN CONTRACT, STRICT LIABILITY, OR TORT
+# (INCLUDING NEGLIGENCE OR OTHERWISE) ARISING IN ANY WAY OUT OF THE USE
+# OF THIS SOFTWARE, EVEN IF ADVISED OF THE POSSIBILITY OF SUCH DAMAGE.

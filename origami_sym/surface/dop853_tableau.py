@@ -3,8 +3,8 @@ Sec. II.10, and Hairer's Fortran code dop853.f): 12 stages of the 8th-order step
 error estimators, and 3 extra stages with the coefficients of the 7th-order dense output.
 
 The values are the float64 numbers of SciPy's ``scipy/integrate/_ivp/dop853_coefficients.py``
-(BSD-3-Clause, Copyright (c) 2001-2002 Enthought, Inc. 2003-2024, SciPy Developers), written in their
-shortest round-trip form, so that :mod:`origami_sym.surface.dop853` steps exactly as SciPy's
+(BSD-3-Clause, Copyright (c) 2001-2002 Enthought, Inc. 2003-2024, SciPy Developers; the notice is at the end of dop853.py),
+written in their shortest round-trip form, so that :mod:`origami_sym.surface.dop853` steps exactly as SciPy's
 ``solve_ivp(method="DOP853")`` does; tests/test_dop853.py compares them bit for bit. Only the
 nonzero entries are listed: row i of A maps column j to A[i, j].
 """

@@ -1,139 +1,178 @@
 """The plate model against the bar-and-hinge solver on the same load cases (issue 13, items 4 and 6).
 
-    PYTHONPATH=. python3 benchmarks/plate_vs_barhinge.py [--rerun-relax]
+    PYTHONPATH=. nice -n 10 python3 benchmarks/plate_vs_barhinge.py run [--levels 3 4 5] [--designs ...]
+        [--scenes ...] [--scales l 1]
+    PYTHONPATH=. python3 benchmarks/plate_vs_barhinge.py table [--relax-dir DIR ...]
 
-Load cases: relax's committed scenes (docs/relax/scenes/<design>_<scene>/table.json: l = 2^-3,
-31 x 31 cells, bend by 0.5, twist by 0.4, alpha_s = -3, alpha_f = 1, identity Hessians). The plate
-solves the same boundary motion (clamped left/right sides, arc end / rotations about u0) on the
-domain the pattern covers, eta in [0, 31 l]^2, at mesh 4 and 6 and two penalties: delta = l
+``run`` solves the plate side and appends one JSON line per case to
+benchmarks/results/plate_vs_barhinge_rows.jsonl; ``table`` joins those rows with the bar-and-hinge
+tables (docs/relax/scenes/<design>_<scene>[_l<K>]/table.json, first found in the ``--relax-dir``
+roots in order, then in this tree), writes benchmarks/results/plate_vs_barhinge.json and prints the
+Markdown tables of docs/plate/validation.md.
+
+Load cases (relax's committed scene parameters): bend by 0.5 (left side clamped, right side moved as
+the end of a circular arc), twist by 0.4 (sides rotated by -0.2, +0.2 about u0), stretch by 0.02
+(right side translated by 0.02 L1 |u0~| along u0), at cell size l = 2^-K on the domain the pattern
+covers, eta in [0, (4/l - 1) l]^2. The plate: mesh N = 4 (independent of l), delta = l
 (1/delta ~ the bar-and-hinge stretching-to-bending stiffness ratio l^(alpha_s + 2) = 1/l at
-alpha_s = -3, up to an O(1) factor we do not fit) and delta = 1e-4 (nearly inextensible).
-
-Compared (statistics over the cells / vertices two or more cells from the border, as relax):
-the total energies, the Gauss-curvature median and the fraction K < 0, the normal curvatures
-k_u, k_v along u0, v0. ``--rerun-relax`` re-solves the Eggbox twist with relax (keep=True) to time it
-on this machine and to measure max |Y_cell - y_eff(x_cell)| (cell-averaged bar-and-hinge surface
-against the plate, displacements, same clamps so no alignment). Writes
-benchmarks/results/plate_vs_barhinge.json and prints Markdown tables (docs/plate/validation.md).
+alpha_s = -3, up to an O(1) factor we do not fit), the folding energy S int W_fold(theta) dA with
+S = l^alpha_f = l (``--scales l``; alpha_f = 1 in relax's scenes) and optionally S = 1 (the
+alpha_f = 0 limit), 5 load steps (2 for stretch). Compared (statistics over the cells / vertices two
+or more cells from the border, as relax): total energies, the Gauss-curvature median and the
+fraction K < 0, the normal curvatures k_u, k_v along u0, v0, the in-plane ratio -eps_u/eps_v, times.
+The S = 0 results at l = 2^-3 (delta = l and 1e-4) of the previous study are kept in
+benchmarks/results/plate_vs_barhinge_s0.json.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
 import pathlib
-import sys
 import time
-import tracemalloc
-
-import numpy as np
 
 from origami_sym.plate.output import surface_stats
 from origami_sym.plate.solve import solve_plate
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
+ROWS = OUT / "plate_vs_barhinge_rows.jsonl"
 DESIGNS = {"miura": "miura()", "eggbox": "eggbox()",
            "generic": "vectors(t1=[1,-1/2,0],t2=[1/3,1,1/2],t3=[-1,-1/2,0],t4=[0,-1,1/2])"}
-SCENES = {"bend": 0.5, "twist": 0.4}
-ELL, CELLS = 0.125, 31
-MESHES = (4,)  # one mesh (machine time); its discretization error is not separated here
+SCENES = {"bend": 0.5, "twist": 0.4, "stretch": 0.02}
+LOAD_STEPS = {"bend": 5, "twist": 5, "stretch": 2}
+MESH = 4
+MAX_ITER = 100  # Newton iterations per load step (the solver's default is 40)
 
 
-def relax_table(design, scene):
-    path = ROOT / "docs" / "relax" / "scenes" / f"{design}_{scene}" / "table.json"
-    if not path.exists():
+def cells(level):
+    return 2 ** (level + 2) - 1  # 4/l - 1
+
+
+def relax_table(design, scene, level, roots):
+    name = f"{design}_{scene}" + ("" if level == 3 else f"_l{level}")
+    for root in [*roots, ROOT]:
+        path = pathlib.Path(root) / "docs" / "relax" / "scenes" / name / "table.json"
+        if path.exists():
+            return summarize_relax(json.loads(path.read_text()), level, path)
+    return None
+
+
+def summarize_relax(table, level, path):
+    rows = [lv for lv in table["levels"] if lv.get("level") == level or abs(lv["ell"] - 2.0 ** -level) < 1e-15]
+    if not rows:
         return None
-    return summarize_relax(json.loads(path.read_text()))
+    lv = rows[0]
+    es = lv.get("effective_surface") or {}
+    return {"source": str(path), "E": lv["E_final"], "E_parts": [lv.get("E_str"), lv.get("E_bend"), lv.get("E_fold")],
+            "seconds": lv.get("seconds"), "vertices": lv.get("vertices"), "iterations": lv.get("iterations"),
+            "converged": lv.get("converged"), "K_median": es.get("gauss_curvature_median"),
+            "K_fraction_negative": es.get("gauss_curvature_fraction_negative"),
+            "k_u_median": es.get("k_u_median"), "k_v_median": es.get("k_v_median"),
+            "in_plane_ratio_median": es.get("in_plane_ratio_median"), "eps_u_median": es.get("eps_u_median"),
+            "eps_v_median": es.get("eps_v_median"), "nu_reference": lv.get("nu_reference"), "ell": lv["ell"]}
 
 
-def summarize_relax(table):
-    lv = table["levels"][0]
-    es = lv["effective_surface"]
-    return {"E": lv["E_final"], "seconds": lv["seconds"], "vertices": lv["vertices"], "iterations": lv["iterations"],
-            "K_median": es["gauss_curvature_median"], "K_fraction_negative": es["gauss_curvature_fraction_negative"],
-            "k_u_median": es["k_u_median"], "k_v_median": es["k_v_median"], "ell": lv["ell"]}
-
-
-def plate_case(design, scene, mesh, delta, memory=False):
-    if memory:  # tracemalloc slows the many small allocations of the assembly: one case only
-        tracemalloc.start()
+def plate_case(design, scene, level, scale, max_iter=MAX_ITER, max_phi_step=None):
+    ell = 2.0 ** -level
+    n = cells(level)
+    row = {"design": design, "scene": scene, "level": level, "ell": ell, "cells": n, "S": scale, "delta": ell,
+           "mesh": MESH, "load": SCENES[scene], "load_average": os.getloadavg()[0], "max_iter": max_iter,
+           "max_phi_step": max_phi_step}
     t = time.perf_counter()
     try:
-        r = solve_plate(DESIGNS[design], scene, mesh=mesh, angle=SCENES[scene], delta=delta,
-                        size=(CELLS * ELL, CELLS * ELL), load_steps=5)
+        r = solve_plate(DESIGNS[design], scene, mesh=MESH, angle=SCENES[scene], delta=ell, size=(n * ell, n * ell),
+                        load_steps=LOAD_STEPS[scene], fold_energy_scale=scale, max_iter=max_iter,
+                        max_phi_step=max_phi_step)
     except Exception as exc:  # noqa: BLE001 - a refusal (theta out of the interval) is a result here
-        if memory:
-            tracemalloc.stop()
-        return {"error": str(exc)}
-    seconds = time.perf_counter() - t
-    peak = tracemalloc.get_traced_memory()[1] if memory else 0
-    if memory:
-        tracemalloc.stop()
+        row.update(error=str(exc), seconds=time.perf_counter() - t)
+        return row
     e = r.energy
-    return {"converged": r.converged, "newton": r.newton_iterations, "dofs": r.dofs, "seconds": seconds,
-            "peak_MB": peak / 2 ** 20 if memory else None,
-            "E": {"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"], "total": e["total"]},
-            "theta_range": [float(r.fields["theta"].min()), float(r.fields["theta"].max())], **surface_stats(r, ELL, CELLS)}, r
+    row.update(converged=r.converged, newton=r.newton_iterations, dofs=r.dofs, seconds=time.perf_counter() - t,
+               E={"plate": e["plate"], "penalty": e["penalty_metric"] + e["penalty_coupling"], "fold": e["fold"],
+                  "total": e["total"]},
+               theta_range=[float(r.fields["theta"].min()), float(r.fields["theta"].max())],
+               **surface_stats(r, ell, n))
+    return row
 
 
-def distance_eggbox_twist(plate_result):
-    """Re-solve the Eggbox twist with relax (keep=True): seconds, and max |Y_cell - y_eff(x_cell)|."""
-    from origami_sym.equilibrium import run_relax
-    from origami_sym.equilibrium.surface import cell_average
-
-    t = time.perf_counter()
-    out = run_relax(DESIGNS["eggbox"], "twist", angle=SCENES["twist"], levels=(3,), keep=True)
-    seconds = time.perf_counter() - t
-    lv = out["levels"][0]
-    arr = lv["arrays"]
-    pattern, x, y = arr["pattern"], arr["x"], arr["relaxed"]
-    X, Y = cell_average(pattern, x), cell_average(pattern, y)
-    origin = X[0, 0, :2] - 0.5 * ELL * (plate_result.pmesh.U[:, 0] + plate_result.pmesh.U[:, 1])
-    pts = (X[..., :2] - origin).reshape(-1, 2).T
-    disc = plate_result.disc
-    P = disc.by.probes(pts)
-    yp = np.stack([P @ plate_result.U[disc.y_block(i)] for i in range(3)])
-    disp_plate = yp - np.vstack([pts, np.zeros(pts.shape[1])])
-    disp_bh = (Y - X).reshape(-1, 3).T
-    d = np.linalg.norm(disp_plate - disp_bh, axis=0)
-    return {"relax_seconds": seconds, "max_distance": float(d.max()), "median_distance": float(np.median(d)),
-            "max_displacement": float(np.linalg.norm(disp_bh, axis=0).max())}
-
-
-def from_log(path):
-    """Rebuild the rows from a run's printed lines (one JSON object per line)."""
-    return [json.loads(line) for line in pathlib.Path(path).read_text().splitlines() if line.startswith("{")]
-
-
-def main(argv):
-    rows = []
-    keep = None
-    for design in DESIGNS:
-        for scene in SCENES:
-            ref = relax_table(design, scene)
-            for delta in (ELL, 1e-4):
-                for mesh in MESHES:
-                    res = plate_case(design, scene, mesh, delta)
-                    row = {"design": design, "scene": scene, "delta": delta, "mesh": mesh, "relax": ref}
-                    if isinstance(res, tuple):
-                        row["plate"] = res[0]
-                        if (design, scene, delta, mesh) == ("eggbox", "twist", ELL, MESHES[-1]):
-                            keep = res[1]
-                    else:
-                        row["plate"] = res
-                    rows.append(row)
-                    print(json.dumps(row, default=float), flush=True)
-    out = {"rows": rows}
-    t = time.perf_counter()
-    mem = plate_case("eggbox", "twist", MESHES[-1], ELL, memory=True)[0]
-    out["plate_memory_case"] = {"case": "eggbox twist, delta = l, mesh 4", "peak_MB": mem.get("peak_MB"),
-                                "seconds_with_tracemalloc": time.perf_counter() - t}
-    if "--rerun-relax" in argv and keep is not None:
-        out["eggbox_twist_distance"] = distance_eggbox_twist(keep)
-        print(out["eggbox_twist_distance"], flush=True)
+def run(args):
     OUT.mkdir(exist_ok=True)
-    (OUT / "plate_vs_barhinge.json").write_text(json.dumps(out, indent=1, sort_keys=True, default=float) + "\n")
+    for level in args.levels:
+        for design in args.designs:
+            for scene in args.scenes:
+                for s in args.scales:
+                    scale = 2.0 ** -level if s == "l" else float(s)
+                    row = plate_case(design, scene, level, scale, args.max_iter, args.max_phi_step)
+                    print(json.dumps(row), flush=True)
+                    with ROWS.open("a", encoding="utf-8") as fh:
+                        fh.write(json.dumps(row, sort_keys=True) + "\n")
+
+
+def _g(x, fmt=".3g"):
+    return "" if x is None else format(x, fmt)
+
+
+def table(args):
+    rows = [json.loads(line) for line in ROWS.read_text().splitlines() if line.strip()]
+    latest = {}
+    for row in rows:  # a case run twice: the later run counts
+        latest[(row["design"], row["scene"], row["level"], row["S"], row.get("max_phi_step"))] = row
+    out = []
+    for (design, scene, level, *_), row in sorted(latest.items(),
+                                                  key=lambda kv: (kv[0][2], kv[0][0], kv[0][1], kv[0][3], kv[0][4] or 0)):
+        row = dict(row, relax=relax_table(design, scene, level, args.relax_dir))
+        out.append(row)
+    (OUT / "plate_vs_barhinge.json").write_text(json.dumps({"rows": out}, indent=1, sort_keys=True) + "\n")
+    print("| l | design | scene | S | plate | E_plate / E_pen / E_fold | E_total | b-h E_total (str / bend / fold) "
+          "| ratio | K med plate | K med b-h | K<0 plate | K<0 b-h | k_u, k_v plate | k_u, k_v b-h "
+          "| -eps_u/eps_v plate | b-h | theta range | plate s | b-h s |")
+    print("|" + "---|" * 20)
+    for r in out:
+        h = r["relax"]
+        ell = f"2^-{r['level']}"
+        if "error" in r:
+            status = "refused: " + r["error"].split("drives theta to ")[-1].split(",")[0] if "drives theta" in r["error"] \
+                else "error: " + r["error"][:60]
+            E = Et = ratio = kp = Kp = Fp = ip = th = ""
+        else:
+            status = f"{r['converged']} ({r['newton']} its)"
+            E = f"{r['E']['plate']:.4g} / {r['E']['penalty']:.4g} / {r['E']['fold']:.4g}"
+            Et = f"{r['E']['total']:.4g}"
+            ratio = "" if h is None else f"{r['E']['total'] / h['E']:.3g}"
+            Kp, Fp = _g(r["K_median"]), _g(r["K_fraction_negative"], ".2f")
+            kp = f"{r['k_u_median']:.3g}, {r['k_v_median']:.3g}"
+            ip = _g(r["in_plane_ratio_median"])
+            th = f"[{r['theta_range'][0]:.3f}, {r['theta_range'][1]:.3f}]"
+        if h is None:
+            hE = hK = hF = hk = hi = hs = "not available"
+        else:
+            parts = " / ".join(_g(x) for x in h["E_parts"])
+            hE = f"{h['E']:.4g} ({parts})"
+            hK, hF = _g(h["K_median"]), _g(h["K_fraction_negative"], ".2f")
+            hk = f"{_g(h['k_u_median'])}, {_g(h['k_v_median'])}"
+            hi, hs = _g(h["in_plane_ratio_median"]), _g(h["seconds"], ".0f")
+        print(f"| {ell} | {r['design']} | {r['scene']} | {r['S']:g} | {status} | {E} | {Et} | {hE} | {ratio} | {Kp} | "
+              f"{hK} | {Fp} | {hF} | {kp} | {hk} | {ip} | {hi} | {th} | {r['seconds']:.0f} | {hs} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("--levels", type=int, nargs="+", default=[3, 4, 5])
+    r.add_argument("--designs", nargs="+", default=list(DESIGNS), choices=list(DESIGNS))
+    r.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
+    r.add_argument("--scales", nargs="+", default=["l"], help="S values: numbers or 'l' (S = l)")
+    r.add_argument("--max-iter", type=int, default=MAX_ITER)
+    r.add_argument("--max-phi-step", type=float, default=None,
+                   help="Newton damping in phi (default: none)")
+    t = sub.add_parser("table")
+    t.add_argument("--relax-dir", nargs="*", default=[], help="worktree roots searched before this tree")
+    args = ap.parse_args()
+    run(args) if args.cmd == "run" else table(args)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

@@ -299,7 +299,7 @@ def test_cli_json_and_vtu(tmp_path):
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert set(data["energy"]) == {"plate", "penalty_metric", "penalty_coupling", "loads"}
+    assert set(data["energy"]) == {"plate", "penalty_metric", "penalty_coupling", "loads", "fold"}
     for key in ("constraint_residuals", "newton_iterations", "converged", "dofs", "mesh", "E_eff"):
         assert key in data
     m = meshio.read(tmp_path / "plate.vtu")

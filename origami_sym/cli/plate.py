@@ -25,6 +25,10 @@ def add_parser(sub):
     p.add_argument("--regularization", choices=("plate", "simple"), default="plate",
                    help="plate: eq:finalEnergyForm with the corrected moduli; simple: the anchor's simplified "
                         "regularization (docs/plate/model.md) (default: %(default)s)")
+    p.add_argument("--fold-energy-scale", type=float, default=None, metavar="S",
+                   help="add S * int W_fold(theta) dA, the folding energy of the uniformly folded cell "
+                        "(S = 1: alpha_f = 0; S = l^alpha_f: a bar-and-hinge sheet of cell size l; "
+                        "default: the scene file's [model] fold_energy_scale, else 0 = off)")
     p.add_argument("--load-steps", type=int, default=None, metavar="N",
                    help="load steps (default: chosen from the load)")
     p.add_argument("--out", default=None, metavar="DIR", help="write DIR/plate.vtu, plate.json, plate.png")
@@ -41,7 +45,8 @@ def run(args) -> int:
         api.check_output_dir(args.out, "--out")  # before the solve: a bad location loses no work
     res = api.solve_plate(args.design, args.scene, args.mesh, angle=args.angle, mode=args.mode, delta=args.delta,
                           delta_coupling=args.delta_coupling, regularization=args.regularization,
-                          mesh_kind=args.mesh_kind, size=args.size, load_steps=args.load_steps)
+                          mesh_kind=args.mesh_kind, size=args.size, load_steps=args.load_steps,
+                          fold_energy_scale=args.fold_energy_scale)
     out = api.plate_summary(res, args.out)
     if args.json:
         print_json(out)
@@ -50,7 +55,8 @@ def run(args) -> int:
         print(f"plate {out['design']} scene {res.scene.kind}: converged {out['converged']} in "
               f"{out['newton_iterations']} Newton iterations, {out['dofs']} dofs")
         print(f"  energy: plate {e['plate']:.6g}, penalty_metric {e['penalty_metric']:.3g}, "
-              f"penalty_coupling {e['penalty_coupling']:.3g}, loads {e['loads']:.3g}")
+              f"penalty_coupling {e['penalty_coupling']:.3g}, loads {e['loads']:.3g}"
+              + (f", fold {e['fold']:.6g}" if out["fold_energy_scale"] > 0 else ""))
         cr = out["constraint_residuals"]
         print(f"  constraint residuals: metric max {cr['metric_max']:.3g}, coupling max {cr['coupling_max']:.3g}")
         if "E_eff" in out:

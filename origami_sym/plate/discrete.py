@@ -116,7 +116,14 @@ class Discretization:
             work += float(np.sum(np.einsum("a...,a...->...", model.jet_load, J) * self.dx))
             g = g - model.jet_load
         energy = {"plate": ints[0], "penalty_metric": ints[1], "penalty_coupling": ints[2], "loads": -work,
-                  "total": ints[0] + ints[1] + ints[2] - work}
+                  "fold": 0.0, "total": ints[0] + ints[1] + ints[2] - work}
+        if model.fold_scale > 0:  # S int W_fold(theta(phi)) dA: a density of phi alone (slot 15 of the jet)
+            W, W1, W2 = model.fold.phi_jets(J[15])
+            S = model.fold_scale
+            energy["fold"] = S * float(np.sum(W * self.dx))
+            energy["total"] += energy["fold"]
+            g[15] = g[15] + S * W1
+            H[15, 15] = H[15, 15] + S * W2
         if need == 0:
             return energy, None, None, J
         r = self._residual(g, model)

@@ -78,7 +78,7 @@ def summary(res):
     out = {
         "design": getattr(res.design, "label", "design"),
         "scene": res.scene.describe(),
-        "energy": {k: e[k] for k in ("plate", "penalty_metric", "penalty_coupling", "loads")},
+        "energy": {k: e[k] for k in ("plate", "penalty_metric", "penalty_coupling", "loads", "fold")},
         "energy_total": e["total"],
         "constraint_residuals": constraint_residuals(res),
         "newton_iterations": res.newton_iterations,
@@ -89,6 +89,7 @@ def summary(res):
         "theta_interval": list(res.model.moduli.interval),
         "moduli_source": res.model.moduli.source,
         "regularization": res.model.regularization,
+        "fold_energy_scale": res.model.fold_scale,
         "delta": {"metric": 1.0 / res.model.w_metric, "coupling": 1.0 / res.model.w_coupling},
         "residual_history": res.residual_history,
         "seconds": res.timings.get("total_s"),
@@ -197,6 +198,13 @@ def surface_stats(res, ell, cells):
     q = lambda A, p: np.einsum("a,abn,b->n", p, A, p)  # noqa: E731
     k_u, k_v = q(II, u0) / q(I, u0), q(II, v0) / q(I, v0)
     K = f["gauss_curvature"][inner]
+    # in-plane stretches along the lattice directions and their ratio -eps_u/eps_v where eps_v is not
+    # negligible (the definitions of origami_sym.equilibrium.surface.effective_surface)
+    eps_u = (np.sqrt(q(I, u0)) / np.linalg.norm(u0) - 1)[inner]
+    eps_v = (np.sqrt(q(I, v0)) / np.linalg.norm(v0) - 1)[inner]
+    big = np.abs(eps_v) > 0.1 * np.max(np.abs(eps_v))
     return {"K_median": float(np.median(K)), "K_fraction_negative": float(np.mean(K < 0)),
             "k_u_median": float(np.median(k_u[inner])), "k_v_median": float(np.median(k_v[inner])),
+            "eps_u_median": float(np.median(eps_u)), "eps_v_median": float(np.median(eps_v)),
+            "in_plane_ratio_median": float(np.median(-eps_u[big] / eps_v[big])) if big.any() else None,
             "vertices_used": int(inner.sum())}

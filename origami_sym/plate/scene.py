@@ -17,7 +17,9 @@ ignored only where relax defines them: ``levels``, ``load_steps``, ``model``): `
 ``side`` (left | right | bottom | top), ``cells`` (0: the side pinned (y only), >= 1: clamped
 (y, grad y = rigid, theta = 0)), optional ``[clamp.rotate]`` (axis, angle, centre = "centroid" or
 [x, y, z]) and ``[clamp.translate]`` (vector); ``[[force]]`` with ``all = true`` and ``density``
-(force per unit reference area). ``strip`` / ``indices`` sets and point forces (``vector``) name
+(force per unit reference area); ``[model] fold_energy_scale = S`` (the plate's folding energy
+S int W_fold(theta) dA, docs/plate/model.md; relax's own ``[model]`` keys are accepted and ignored).
+``strip`` / ``indices`` sets and point forces (``vector``) name
 pattern vertices, which the plate does not have: they are refused with a message saying so.
 """
 
@@ -29,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.equilibrium.scene import check_keys, finite_number, read_toml, vector3
+from origami_sym.equilibrium.scene import MODEL_KEYS, check_keys, finite_number, read_toml, vector3
 from origami_sym.errors import PlateError
 
 BUILTIN = ("bend", "twist", "stretch", "recovery")
@@ -38,6 +40,7 @@ CLAMP_KEYS = {"side", "strip", "indices", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
 TRANSLATE_KEYS = {"vector"}
 FORCE_KEYS = {"side", "indices", "all", "cells", "vector", "density"}
+PLATE_MODEL_KEYS = MODEL_KEYS | {"fold_energy_scale"}  # relax's keys (ignored here) and the plate's own
 DEFAULT_ANGLE = {"bend": 0.3, "twist": 0.3, "stretch": 0.02}
 
 
@@ -118,6 +121,13 @@ def load_scene_file(path):
     data = read_toml(path, PlateError)
     _check_keys(data, TOP_KEYS, f"scene file {path.name}")
     settings = {k: data[k] for k in ("design", "levels", "cells") if k in data}
+    model = data.get("model", {})
+    _check_keys(model, PLATE_MODEL_KEYS, "[model]")
+    if "fold_energy_scale" in model:
+        scale = _finite(model["fold_energy_scale"], "model.fold_energy_scale")
+        if scale < 0:
+            raise PlateError(f"model.fold_energy_scale must be >= 0, got {scale!r}")
+        settings["fold_energy_scale"] = scale
     clamps = []
     for k, spec in enumerate(data.get("clamp", [])):
         where = f"clamp[{k}]"

@@ -33,6 +33,8 @@ class PlateModel:
     eta: float = 0.0
     body_force: np.ndarray | None = None
     jet_load: np.ndarray | None = None  # (18, elements, points): work - int g* . J (manufactured solutions)
+    fold_scale: float = 0.0  # S of S int W_fold(theta) dA (docs/plate/model.md); 0: no folding energy
+    fold: object = None  # origami_sym.plate.fold_energy.FoldEnergy fitted to the moduli (when fold_scale > 0)
 
 
 @dataclass
@@ -68,6 +70,12 @@ def _positive(x, name):
     return float(x)
 
 
+def _nonnegative(x, name):
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not np.isfinite(x) or x < 0:
+        raise PlateError(f"{name} must be a finite number >= 0, got {x!r}")
+    return float(x)
+
+
 def _lattice_axes(U0):
     u = np.array([U0[0, 0], U0[1, 0], 0.0])
     v = np.array([U0[0, 1], U0[1, 1], 0.0])
@@ -84,12 +92,20 @@ def _design(design):
 
 def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=1e-4, delta_coupling=None,
                 regularization="plate", eta=None, mesh_kind="parallelogram", size=None, load_steps=None,
-                tol=1e-9, max_iter=40, margin=DEFAULT_MARGIN, moduli_source=None, initial=None):
+                tol=1e-9, max_iter=40, margin=DEFAULT_MARGIN, moduli_source=None, initial=None,
+                fold_energy_scale=None, fold_hessian=None, max_phi_step=None):
     """Solve the relaxed plate of ``design`` under ``scene`` on a mesh of ``mesh`` x ``mesh`` cells.
 
     ``delta`` (1/delta weights the metric penalty) and ``delta_coupling`` (the second A_ori
     constraint; default ``delta``); ``regularization="simple"`` uses eta (|D^2 y|^2 + |grad theta|^2)
-    instead of the KK energy (eta default: the largest eigenvalue of KK(0)). Returns a PlateResult.
+    instead of the KK energy (eta default: the largest eigenvalue of KK(0)). ``fold_energy_scale`` S
+    adds S int W_fold(theta) dA (origami_sym.plate.fold_energy; fold Hessian ``fold_hessian``, default
+    the identity): S = 1 is the alpha_f = 0 limit, S = l^alpha_f mirrors a bar-and-hinge sheet of cell
+    size l; default: the scene file's ``[model] fold_energy_scale``, else 0 (no folding energy).
+    ``max_phi_step``: no phi dof moves by more than this in one Newton iteration (the direction is
+    scaled; default None: unlimited, the solver as before the option); an experiment against the
+    overshoot into the saturated region of tanh (docs/plate/validation.md), not a cure.
+    Returns a PlateResult.
 
     >>> r = solve_plate("miura()", "bend", mesh=2, angle=0.05)   # doctest: +SKIP
     >>> r.converged, r.energy["plate"] > 0                       # doctest: +SKIP
@@ -105,6 +121,11 @@ def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=
         raise PlateError(f"max_iter must be a whole number >= 1, got {max_iter!r}")
     if regularization not in ("plate", "simple"):
         raise PlateError(f"regularization must be 'plate' or 'simple', got {regularization!r}")
+    if fold_energy_scale is None:
+        fold_energy_scale = sc.settings.get("fold_energy_scale", 0.0)
+    fold_scale = _nonnegative(fold_energy_scale, "fold_energy_scale")
+    if fold_hessian is not None and fold_scale == 0:
+        raise PlateError("fold_hessian is given but fold_energy_scale is 0: the folding energy is off")
     moduli = PlateModuli(design, margin=margin, source=moduli_source)
     lo, hi = moduli.interval
     if not lo < 0.0 < hi:
@@ -129,6 +150,11 @@ def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=
         eta = float(np.max(np.linalg.eigvalsh(KK0))) if regularization == "simple" else 0.0
     model = PlateModel(moduli, lattice, 1.0 / delta, 1.0 / delta_c, regularization, float(eta),
                        None if sc.body_force is None else np.asarray(sc.body_force, dtype=float).reshape(3, 1, 1))
+    if fold_scale > 0:
+        from origami_sym.plate.fold_energy import FoldEnergy
+
+        model.fold_scale = fold_scale
+        model.fold = FoldEnergy(design, fold_hessian, mechanism=moduli.coeffs.mechanism).fit(moduli)
     phi0 = float(moduli.phi_of_theta(0.0))
 
     # initial state: the flat reference sheet at theta = 0 (or the imposed soft mode)
@@ -146,6 +172,8 @@ def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=
             U[disc.y_block(i)] = disc.by.project(lambda x, i=i: x[i])
         U[disc.p_block] = phi0
 
+    if max_phi_step is not None:
+        max_phi_step = _positive(max_phi_step, "max_phi_step")
     steps = load_steps if load_steps is not None else (1 if sc.kind == "recovery" else max(1, int(np.ceil(abs(sc.angle) / 0.1))))
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise PlateError(f"load_steps must be a whole number >= 1, got {load_steps!r}")
@@ -163,7 +191,7 @@ def solve_plate(design, scene="bend", mesh=8, *, angle=None, mode="bend", delta=
         dofs, vals = D.arrays()
         U[dofs] = vals
         free = np.setdiff1d(np.arange(disc.N), dofs)
-        U, energy, it, hist, ok = _newton(disc, model, U, free, tol, max_iter)
+        U, energy, it, hist, ok = _newton(disc, model, U, free, tol, max_iter, max_phi_step)
         total_it += it
         history = hist
         converged = converged and ok
@@ -204,8 +232,9 @@ def _impose_clamps(D, disc, sc, pm, s, axes, phi0):
         D.phi_from(facets, lambda x: np.full(x.shape[1], phi0))
 
 
-def _newton(disc, model, U, free, tol, max_iter):
+def _newton(disc, model, U, free, tol, max_iter, max_phi_step=None):
     energy, r, K, _ = disc.evaluate(U, model)
+    phi_free = np.nonzero(free >= 3 * disc.ny)[0]  # positions of the phi dofs in the free vector
     r0 = float(np.linalg.norm(r[free]))
     hist = [r0]
     goal = tol * (1.0 + r0)
@@ -231,6 +260,10 @@ def _newton(disc, model, U, free, tol, max_iter):
             shift = 1e-8 if shift == 0 else shift * 10
         if d is None:
             return U, energy, it, hist, False
+        if max_phi_step is not None:  # damping: no phi dof moves by more than max_phi_step per iteration
+            step = float(np.max(np.abs(d[phi_free]), initial=0.0))
+            if step > max_phi_step:
+                d = d * (max_phi_step / step)
         slope = float(d @ rf)
         alpha = 1.0
         for _ in range(40):

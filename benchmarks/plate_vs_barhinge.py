@@ -65,7 +65,9 @@ def summarize_relax(table, level, path):
         return None
     lv = rows[0]
     es = lv.get("effective_surface") or {}
-    return {"source": str(path), "E": lv["E_final"], "E_parts": [lv.get("E_str"), lv.get("E_bend"), lv.get("E_fold")],
+    E = lv["E_final"]  # {str, bend, fold, total}
+    return {"source": str(path.relative_to(path.parents[4])), "tree": path.parents[4].name, "E": E["total"],
+            "E_parts": [E["str"], E["bend"], E["fold"]],
             "seconds": lv.get("seconds"), "vertices": lv.get("vertices"), "iterations": lv.get("iterations"),
             "converged": lv.get("converged"), "K_median": es.get("gauss_curvature_median"),
             "K_fraction_negative": es.get("gauss_curvature_fraction_negative"),

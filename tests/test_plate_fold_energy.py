@@ -182,3 +182,7 @@ def test_fold_energy_scale_from_the_scene_file_and_bad_values(tmp_path):
     with pytest.raises(PlateError, match="fold_energy_scale must be a finite number >= 0") as exc:
         solve_plate(MIURA, "bend", mesh=2, fold_energy_scale=-0.5)
     assert "\n" not in str(exc.value)
+    with pytest.raises(PlateError, match="max_phi_step must be a positive"):
+        solve_plate(MIURA, "bend", mesh=2, max_phi_step=0.0)
+    with pytest.raises(PlateError, match="fold_hessian is given but fold_energy_scale is 0"):
+        solve_plate(MIURA, "bend", mesh=2, fold_hessian=np.eye(2))

@@ -6,8 +6,8 @@
 
 ``run`` solves the plate side and appends one JSON line per case to
 benchmarks/results/plate_vs_barhinge_rows.jsonl; ``table`` joins those rows with the bar-and-hinge
-tables (docs/relax/scenes/<design>_<scene>[_l<K>]/table.json, first found in the ``--relax-dir``
-roots in order, then in this tree), writes benchmarks/results/plate_vs_barhinge.json and prints the
+tables (docs/relax/scenes/<design>_<scene>[_l<K>]/table.json, first found in this tree, then in
+the ``--relax-dir`` roots in order), writes benchmarks/results/plate_vs_barhinge.json and prints the
 Markdown tables of docs/plate/validation.md.
 
 Load cases (relax's committed scene parameters): bend by 0.5 (left side clamped, right side moved as
@@ -52,7 +52,7 @@ def cells(level):
 
 def relax_table(design, scene, level, roots):
     name = f"{design}_{scene}" + ("" if level == 3 else f"_l{level}")
-    for root in [*roots, ROOT]:
+    for root in [ROOT, *roots]:  # this tree first: its committed tables
         path = pathlib.Path(root) / "docs" / "relax" / "scenes" / name / "table.json"
         if path.exists():
             return summarize_relax(json.loads(path.read_text()), level, path)
@@ -127,6 +127,7 @@ def table(args):
         row = dict(row, relax=relax_table(design, scene, level, args.relax_dir))
         out.append(row)
     (OUT / "plate_vs_barhinge.json").write_text(json.dumps({"rows": out}, indent=1, sort_keys=True) + "\n")
+    plot(out, ROOT / "docs" / "plate" / "figures" / "validation_trend.png")
     print("| l | design | scene | S | plate | E_plate / E_pen / E_fold | E_total | b-h E_total (str / bend / fold) "
           "| ratio | K med plate | K med b-h | K<0 plate | K<0 b-h | k_u, k_v plate | k_u, k_v b-h "
           "| -eps_u/eps_v plate | b-h | theta range | plate s | b-h s |")
@@ -159,6 +160,46 @@ def table(args):
               f"{hK} | {Fp} | {hF} | {kp} | {hk} | {ip} | {hi} | {th} | {r['seconds']:.0f} | {hs} |")
 
 
+def plot(out, path):
+    """Energy ratio plate / bar-and-hinge and the Gauss-curvature medians against l (converged S = l rows)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    marks = {"bend": "o", "twist": "s", "stretch": "^"}
+    colours = {"miura": "C0", "eggbox": "C1", "generic": "C2"}
+    for design in DESIGNS:
+        for scene in SCENES:
+            pts = [r for r in out if r["design"] == design and r["scene"] == scene and r["S"] == r["ell"]
+                   and r.get("converged") and r["relax"] is not None]
+            if not pts:
+                continue
+            ell = [r["ell"] for r in pts]
+            kw = {"marker": marks[scene], "color": colours[design], "label": f"{design} {scene}"}
+            ax1.loglog(ell, [r["E"]["total"] / r["relax"]["E"] for r in pts], **kw)
+            ax2.semilogx(ell, [r["K_median"] for r in pts], **kw)
+            ax2.semilogx(ell, [r["relax"]["K_median"] for r in pts], linestyle="--", marker=marks[scene],
+                         color=colours[design], markerfacecolor="none")
+    ax1.axhline(1.0, color="k", linewidth=0.8)
+    ax1.set_xlabel("cell size l")
+    ax1.set_ylabel("E_plate / E_bar-and-hinge")
+    ax1.set_title("energy ratio (plate: delta = l, S = l, mesh 4)")
+    ax1.legend(fontsize=7)
+    ax2.axhline(0.0, color="k", linewidth=0.8)
+    ax2.set_xlabel("cell size l")
+    ax2.set_ylabel("Gauss curvature median (interior)")
+    ax2.set_title("K median: plate (solid), bar-and-hinge (dashed, open)")
+    for ax in (ax1, ax2):
+        ax.set_xticks([2.0 ** -k for k in (3, 4, 5)], ["2^-3", "2^-4", "2^-5"], minor=False)
+        ax.set_xticks([], minor=True)
+        ax.set_xlim(2.0 ** -2.7, 2.0 ** -5.3)  # l decreasing to the right
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -171,7 +212,7 @@ def main():
     r.add_argument("--max-phi-step", type=float, default=None,
                    help="Newton damping in phi (default: none)")
     t = sub.add_parser("table")
-    t.add_argument("--relax-dir", nargs="*", default=[], help="worktree roots searched before this tree")
+    t.add_argument("--relax-dir", nargs="*", default=[], help="worktree roots searched after this tree")
     args = ap.parse_args()
     run(args) if args.cmd == "run" else table(args)
 

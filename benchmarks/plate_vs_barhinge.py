@@ -126,6 +126,7 @@ def table(args):
                                                   key=lambda kv: (kv[0][2], kv[0][0], kv[0][1], kv[0][3], kv[0][4] or 0)):
         row = dict(row, relax=relax_table(design, scene, level, args.relax_dir))
         out.append(row)
+    missing = sorted({(r["level"], r["design"], r["scene"]) for r in out if r["relax"] is None})
     (OUT / "plate_vs_barhinge.json").write_text(json.dumps({"rows": out}, indent=1, sort_keys=True) + "\n")
     plot(out, ROOT / "docs" / "plate" / "figures" / "validation_trend.png")
     print("| l | design | scene | S | plate | E_plate / E_pen / E_fold | E_total | b-h E_total (str / bend / fold) "
@@ -156,8 +157,12 @@ def table(args):
             hK, hF = _g(h["K_median"]), _g(h["K_fraction_negative"], ".2f")
             hk = f"{_g(h['k_u_median'])}, {_g(h['k_v_median'])}"
             hi, hs = _g(h["in_plane_ratio_median"]), _g(h["seconds"], ".0f")
-        print(f"| {ell} | {r['design']} | {r['scene']} | {r['S']:g} | {status} | {E} | {Et} | {hE} | {ratio} | {Kp} | "
+        S = f"{r['S']:g}" + (f" (max_phi_step {r['max_phi_step']:g})" if r.get("max_phi_step") else "")
+        print(f"| {ell} | {r['design']} | {r['scene']} | {S} | {status} | {E} | {Et} | {hE} | {ratio} | {Kp} | "
               f"{hK} | {Fp} | {hF} | {kp} | {hk} | {ip} | {hi} | {th} | {r['seconds']:.0f} | {hs} |")
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    print(f"\nBar-and-hinge tables read {stamp}; not available then: "
+          + (", ".join(f"{d} {sc} 2^-{lv}" for lv, d, sc in missing) or "none") + ".")
 
 
 def plot(out, path):

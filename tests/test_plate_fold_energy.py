@@ -186,3 +186,20 @@ def test_fold_energy_scale_from_the_scene_file_and_bad_values(tmp_path):
         solve_plate(MIURA, "bend", mesh=2, max_phi_step=0.0)
     with pytest.raises(PlateError, match="fold_hessian is given but fold_energy_scale is 0"):
         solve_plate(MIURA, "bend", mesh=2, fold_hessian=np.eye(2))
+
+
+def test_cli_fold_energy_scale_and_max_iter():
+    import json
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "origami_sym.cli", "plate", MIURA, "--scene", "bend", "--angle", "0.05",
+                          "--mesh", "2", "--delta", "1e-2", "--fold-energy-scale", "1", "--max-iter", "60", "--json"],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["fold_energy_scale"] == 1.0 and data["energy"]["fold"] > 0
+    assert data["energy_total"] == pytest.approx(sum(data["energy"].values()), rel=1e-12)
+    bad = subprocess.run([sys.executable, "-m", "origami_sym.cli", "plate", MIURA, "--mesh", "2",
+                          "--fold-energy-scale", "-1"], capture_output=True, text=True, timeout=600)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "fold_energy_scale" in bad.stderr

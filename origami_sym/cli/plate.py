@@ -29,6 +29,8 @@ def add_parser(sub):
                    help="add S * int W_fold(theta) dA, the folding energy of the uniformly folded cell "
                         "(S = 1: alpha_f = 0; S = l^alpha_f: a bar-and-hinge sheet of cell size l; "
                         "default: the scene file's [model] fold_energy_scale, else 0 = off)")
+    p.add_argument("--max-iter", type=int, default=40, metavar="N",
+                   help="Newton iterations per load step (default: %(default)s)")
     p.add_argument("--load-steps", type=int, default=None, metavar="N",
                    help="load steps (default: chosen from the load)")
     p.add_argument("--out", default=None, metavar="DIR", help="write DIR/plate.vtu, plate.json, plate.png")
@@ -46,7 +48,7 @@ def run(args) -> int:
     res = api.solve_plate(args.design, args.scene, args.mesh, angle=args.angle, mode=args.mode, delta=args.delta,
                           delta_coupling=args.delta_coupling, regularization=args.regularization,
                           mesh_kind=args.mesh_kind, size=args.size, load_steps=args.load_steps,
-                          fold_energy_scale=args.fold_energy_scale)
+                          fold_energy_scale=args.fold_energy_scale, max_iter=args.max_iter)
     out = api.plate_summary(res, args.out)
     if args.json:
         print_json(out)

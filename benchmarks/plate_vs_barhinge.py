@@ -149,6 +149,8 @@ def table(args):
             kp = f"{r['k_u_median']:.3g}, {r['k_v_median']:.3g}"
             ip = _g(r["in_plane_ratio_median"])
             th = f"[{r['theta_range'][0]:.3f}, {r['theta_range'][1]:.3f}]"
+        if r.get("max_iter", MAX_ITER) != MAX_ITER:
+            status += f" [max_iter {r['max_iter']}]"
         if h is None:
             hE = hK = hF = hk = hi = hs = "not available"
         else:

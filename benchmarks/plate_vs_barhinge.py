@@ -1,7 +1,7 @@
 """The plate model against the bar-and-hinge solver on the same load cases (issue 13, items 4 and 6).
 
     PYTHONPATH=. nice -n 10 python3 benchmarks/plate_vs_barhinge.py run [--levels 3 4 5] [--designs ...]
-        [--scenes ...] [--scales l 1]
+        [--scenes ...] [--scales l 1] [--max-iter N] [--max-phi-step D] [--delta D]
     PYTHONPATH=. python3 benchmarks/plate_vs_barhinge.py table [--relax-dir DIR ...]
 
 ``run`` solves the plate side and appends one JSON line per case to
@@ -76,15 +76,16 @@ def summarize_relax(table, level, path):
             "eps_v_median": es.get("eps_v_median"), "nu_reference": lv.get("nu_reference"), "ell": lv["ell"]}
 
 
-def plate_case(design, scene, level, scale, max_iter=MAX_ITER, max_phi_step=None):
+def plate_case(design, scene, level, scale, max_iter=MAX_ITER, max_phi_step=None, delta=None):
     ell = 2.0 ** -level
     n = cells(level)
-    row = {"design": design, "scene": scene, "level": level, "ell": ell, "cells": n, "S": scale, "delta": ell,
+    delta = ell if delta is None else delta
+    row = {"design": design, "scene": scene, "level": level, "ell": ell, "cells": n, "S": scale, "delta": delta,
            "mesh": MESH, "load": SCENES[scene], "load_average": os.getloadavg()[0], "max_iter": max_iter,
            "max_phi_step": max_phi_step}
     t = time.perf_counter()
     try:
-        r = solve_plate(DESIGNS[design], scene, mesh=MESH, angle=SCENES[scene], delta=ell, size=(n * ell, n * ell),
+        r = solve_plate(DESIGNS[design], scene, mesh=MESH, angle=SCENES[scene], delta=delta, size=(n * ell, n * ell),
                         load_steps=LOAD_STEPS[scene], fold_energy_scale=scale, max_iter=max_iter,
                         max_phi_step=max_phi_step)
     except Exception as exc:  # noqa: BLE001 - a refusal (theta out of the interval) is a result here
@@ -106,7 +107,7 @@ def run(args):
             for scene in args.scenes:
                 for s in args.scales:
                     scale = 2.0 ** -level if s == "l" else float(s)
-                    row = plate_case(design, scene, level, scale, args.max_iter, args.max_phi_step)
+                    row = plate_case(design, scene, level, scale, args.max_iter, args.max_phi_step, args.delta)
                     print(json.dumps(row), flush=True)
                     with ROWS.open("a", encoding="utf-8") as fh:
                         fh.write(json.dumps(row, sort_keys=True) + "\n")
@@ -120,10 +121,13 @@ def table(args):
     rows = [json.loads(line) for line in ROWS.read_text().splitlines() if line.strip()]
     latest = {}
     for row in rows:  # a case run twice: the later run counts
-        latest[(row["design"], row["scene"], row["level"], row["S"], row.get("max_phi_step"))] = row
+        latest[(row["design"], row["scene"], row["level"], row["S"], row.get("max_phi_step"), row["delta"])] = row
     out = []
-    for (design, scene, level, *_), row in sorted(latest.items(),
-                                                  key=lambda kv: (kv[0][2], kv[0][0], kv[0][1], kv[0][3], kv[0][4] or 0)):
+    def order(item):
+        (design, scene, level, S, damping, delta), _ = item
+        return level, design, scene, S, damping or 0, -delta
+
+    for (design, scene, level, *_), row in sorted(latest.items(), key=order):
         row = dict(row, relax=relax_table(design, scene, level, args.relax_dir))
         out.append(row)
     missing = sorted({(r["level"], r["design"], r["scene"]) for r in out if r["relax"] is None})
@@ -160,6 +164,7 @@ def table(args):
             hk = f"{_g(h['k_u_median'])}, {_g(h['k_v_median'])}"
             hi, hs = _g(h["in_plane_ratio_median"]), _g(h["seconds"], ".0f")
         S = f"{r['S']:g}" + (f" (max_phi_step {r['max_phi_step']:g})" if r.get("max_phi_step") else "")
+        S += f" (delta {r['delta']:g})" if r["delta"] != r["ell"] else ""
         print(f"| {ell} | {r['design']} | {r['scene']} | {S} | {status} | {E} | {Et} | {hE} | {ratio} | {Kp} | "
               f"{hK} | {Fp} | {hF} | {kp} | {hk} | {ip} | {hi} | {th} | {r['seconds']:.0f} | {hs} |")
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
@@ -180,7 +185,8 @@ def plot(out, path):
     for design in DESIGNS:
         for scene in SCENES:
             pts = [r for r in out if r["design"] == design and r["scene"] == scene and r["S"] == r["ell"]
-                   and r.get("converged") and r["relax"] is not None]
+                   and r["delta"] == r["ell"] and not r.get("max_phi_step") and r.get("converged")
+                   and r["relax"] is not None]
             if not pts:
                 continue
             ell = [r["ell"] for r in pts]
@@ -216,6 +222,7 @@ def main():
     r.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
     r.add_argument("--scales", nargs="+", default=["l"], help="S values: numbers or 'l' (S = l)")
     r.add_argument("--max-iter", type=int, default=MAX_ITER)
+    r.add_argument("--delta", type=float, default=None, help="penalty delta (default: l)")
     r.add_argument("--max-phi-step", type=float, default=None,
                    help="Newton damping in phi (default: none)")
     t = sub.add_parser("table")

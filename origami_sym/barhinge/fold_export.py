@@ -31,10 +31,8 @@ import functools
 import math
 import os
 import pathlib
-import queue
 import sys
 import tempfile
-import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -295,69 +293,10 @@ def _array_text(block):
     return memoryview(orjson.dumps(np.ascontiguousarray(block), option=orjson.OPT_SERIALIZE_NUMPY))[1:-1]
 
 
-class _WriterThread:
-    """A file written by a second thread while this one formats the next chunk: the write system
-    call releases the GIL (orjson does not), so copying chunk k into the page cache overlaps the
-    formatting of chunk k+1 on a second core. At most ``AHEAD`` freshly formatted chunks wait
-    (the memory stays flat); the kept mesh text (:meth:`write_kept`) is not counted, it is held
-    anyway. A failed write is raised in the formatting thread at its next write or at the end;
-    leaving the context with an exception stops the thread before the file is closed."""
-
-    AHEAD = 4  # chunks of fresh text in flight (~1 MB each at CHUNK rows)
-    SMALL = 4096  # bytes below which a piece (a comma, a key) takes no slot
-
-    def __init__(self, fh):
-        self._fh = fh
-        self._pieces = queue.SimpleQueue()
-        self._slots = threading.Semaphore(self.AHEAD)
-        self._error = None
-        self._stop = False
-        self._thread = threading.Thread(target=self._run, name="fold-writer", daemon=True)
-
-    def __enter__(self):
-        self._thread.start()
-        return self
-
-    def _run(self):
-        while (item := self._pieces.get()) is not None:
-            piece, slot = item
-            if self._error is None and not self._stop:
-                try:
-                    self._fh.write(piece)
-                except BaseException as exc:  # handed to the formatting thread
-                    self._error = exc
-            if slot:
-                self._slots.release()
-
-    def _raise(self):
-        if self._error is not None:
-            raise self._error
-
-    def write(self, piece):
-        slot = len(piece) >= self.SMALL
-        if slot:
-            self._slots.acquire()
-        self._raise()
-        self._pieces.put((piece, slot))
-
-    def write_kept(self, piece):
-        self._raise()
-        self._pieces.put((piece, False))
-
-    def __exit__(self, exc_type, exc, tb):
-        self._stop = exc_type is not None
-        self._pieces.put(None)
-        self._thread.join()
-        if exc_type is None:
-            self._raise()
-        return False
-
-
 def _stream(fh, value):
     if isinstance(value, _Mesh):
-        write = getattr(fh, "write_kept", fh.write)  # a plain file object (tests: BytesIO) has only write
         for piece in _mesh_text(value):
-            write(piece)
+            fh.write(piece)
     elif isinstance(value, np.ndarray):
         fh.write(b"[")
         for k in range(0, len(value), CHUNK):
@@ -416,8 +355,8 @@ def _write(path, doc, warn):
     _check_finite(doc)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as fh, _WriterThread(fh) as out:
-            _stream(out, doc)
+        with os.fdopen(fd, "wb") as fh:
+            _stream(fh, doc)
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; give the file the usual permissions
         os.replace(tmp, path)
     except BaseException:

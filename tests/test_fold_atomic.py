@@ -3,8 +3,9 @@
 The writer streams chunks into a temporary sibling of the target and only an os.replace at the
 end makes it the target, so a failure after part of the text reached the disk (a formatting
 error, or the file system refusing a write: disk full) must leave no target, or the old one
-untouched, and no temporary file. Each test checks that bytes had really been written to the
-temporary file when the failure struck (else it would not test "mid-way").
+untouched, and no temporary file. The two failure tests check that part of the text had
+really been written when the failure struck (bytes in the temporary file; 39 writes done before
+the refused 40th), else they would not test "mid-way".
 """
 
 from __future__ import annotations

@@ -473,7 +473,7 @@ def extra_generated(directory=None) -> list:
 def relax(design: Any, scene: str = "recovery", bending_hessian: Any = None, **options: Any) -> dict:
     """Equilibria of the bar-and-hinge model (Sec. 2.2, eq:TotalBarHingeEnergy): clamp, load and
     relax ``design`` (DESIGN text, a Design or a FOLD file) in ``scene`` (``recovery``, ``bend``,
-    ``twist`` or a TOML scene file) for l = 2^-K, K in ``levels``; the same object
+    ``twist``, ``stretch`` (``angle`` = the strain) or a TOML scene file) for l = 2^-K, K in ``levels``; the same object
     ``origami-sym relax --json`` prints. Options: see :func:`origami_sym.equilibrium.run.run_relax`."""
     from origami_sym.equilibrium.run import run_relax
 

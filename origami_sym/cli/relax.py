@@ -1,4 +1,4 @@
-"""``origami-sym relax DESIGN --scene recovery|bend|twist|FILE.toml ...``: equilibria of the
+"""``origami-sym relax DESIGN --scene recovery|bend|twist|stretch|FILE.toml ...``: equilibria of the
 bar-and-hinge model (Sec. 2.2); parsing and printing only over :func:`origami_sym.api.relax`.
 
 ``--json`` prints the result as one object, otherwise the Markdown table; ``--out DIR`` writes
@@ -16,17 +16,23 @@ def add_parser(sub):
     p = sub.add_parser("relax", help="equilibria of the bar-and-hinge model: clamp, load, relax (Sec. 2.2)")
     p.add_argument("design", metavar="DESIGN", nargs="?", default=None,
                    help="DESIGN (as eval) or FILE.fold; may come from the scene file instead")
-    p.add_argument("--scene", default="recovery", metavar="recovery|bend|twist|FILE.toml",
+    p.add_argument("--scene", default="recovery", metavar="recovery|bend|twist|stretch|FILE.toml",
                    help="recovery: relax the recovery sequence inside a clamped one-cell boundary strip; "
-                        "bend/twist: clamp/move the sides normal to u0 by --angle; or a TOML scene file (default: %(default)s)")
+                        "bend/twist: clamp/move the sides normal to u0 by --angle; stretch: left side clamped, right "
+                        "side translated in-plane by --angle x L1 |u0~| along u0 (L1 = M l); or a TOML scene file "
+                        "(default: %(default)s)")
     p.add_argument("--mode", default="bend", choices=("bend", "twist", "mixed"),
                    help="soft mode of --scene recovery (default: %(default)s)")
-    p.add_argument("--angle", type=float, default=0.2, metavar="PHI", help="bend/twist angle in radians (default: %(default)s)")
+    p.add_argument("--angle", type=float, default=None, metavar="PHI",
+                   help="bend/twist angle in radians (default 0.2), stretch: the strain (default 0.02)")
     p.add_argument("--levels", type=int, nargs="+", default=[3], metavar="K", help="l = 2^-K (default: %(default)s)")
     p.add_argument("--cells", type=int, nargs=2, default=None, metavar=("M", "N"),
-                   help="bend/twist: cells of the sheet (default 4/l - 1 each)")
+                   help="bend/twist/stretch: cells of the sheet (default 4/l - 1 each)")
     p.add_argument("--load-steps", type=int, default=None, metavar="N",
                    help="load steps (default: one per 0.05 rad of prescribed rotation)")
+    p.add_argument("--predictor", choices=("secant", "none"), default="secant",
+                   help="start of each load step: secant = previous equilibrium + last converged increment "
+                        "(clamps exact), none = previous equilibrium (default: %(default)s)")
     p.add_argument("--fold-convention", choices=("both", "each"), default="both",
                    help="both: fold energy only where beta and gamma exist (eq:foldBarHinge); each: every angle "
                         "counts (default: %(default)s)")
@@ -54,7 +60,8 @@ def run(args) -> int:
     result = api.relax(args.design, scene=args.scene, mode=args.mode, levels=args.levels, angle=args.angle,
                        alpha_s=args.alpha_s, alpha_f=args.alpha_f, bending_hessian=args.bending_hessian,
                        fold_convention=args.fold_convention, cells=args.cells, load_steps=args.load_steps,
-                       gtol=args.gtol, solver=args.solver, out=args.out)
+                       gtol=args.gtol, solver=args.solver, out=args.out,
+                       predictor=args.predictor)
     if args.json:
         for r in result["levels"]:
             r.pop("history", None)

@@ -21,6 +21,15 @@ def _e(d):
     return f"{d['str']:.4g} / {d['bend']:.6g} / {d['fold']:.4g} / {d['total']:.6g}"
 
 
+def _f(x):
+    return "n/a" if x is None else f"{x:.3f}"
+
+
+def _inv(r):
+    nu = r.get("nu_reference")
+    return "n/a" if not nu else f"{1 / nu:.3f}"
+
+
 def markdown_table(result):
     m = result["model"]
     mode = f" ({result['mode']} mode)" if "mode" in result else ""
@@ -47,22 +56,21 @@ def markdown_table(result):
         lines += [f"angle = {result.get('angle', 'from the scene file')}", "",
                   "| l | vertices | free dofs | clamped | E_final (str/bend/fold/total) | work | Newton its (steps) "
                   "| grad norm | converged | K median (sign, expected bend / twist) | fraction K < 0 "
-                  "| -eps_u/eps_v | nu(0) | -k_v/k_u |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "| -eps_u/eps_v | nu(0) | -eps_v/eps_u | 1/nu(0) | -k_v/k_u |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in result["levels"]:
             s = r["effective_surface"]
             if s is None:
                 lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['free_dofs']} | {r['clamped']} | {_e(r['E_final'])} "
                              f"| {r['work']:.3g} | {r['iterations']} ({r['load_steps']}) | {r['grad_norm']:.2e} "
-                             f"| {r['converged']} | (too few cells) | | | {r['nu_reference']:.3f} | |")
+                             f"| {r['converged']} | (too few cells) | | | {_f(r['nu_reference'])} | | {_inv(r)} | |")
                 continue
-            ratio = "n/a" if s["in_plane_ratio_median"] is None else f"{s['in_plane_ratio_median']:.3f}"
-            oop = "n/a" if s["out_of_plane_ratio_median"] is None else f"{s['out_of_plane_ratio_median']:.3f}"
+            ratio, oop = _f(s["in_plane_ratio_median"]), _f(s["out_of_plane_ratio_median"])
             lines.append(f"| 2^-{r['level']} | {r['vertices']} | {r['free_dofs']} | {r['clamped']} | {_e(r['E_final'])} "
                          f"| {r['work']:.3g} | {r['iterations']} ({r['load_steps']}) | {r['grad_norm']:.2e} | {r['converged']} "
                          f"| {s['gauss_curvature_median']:.3e} ({s['gauss_curvature_sign']:+d}; {r['signGC_bend_expected']:+d} / "
                          f"{r['signGC_twist_expected']:+d}) | {s['gauss_curvature_fraction_negative']:.2f} | {ratio} "
-                         f"| {r['nu_reference']:.3f} | {oop} |")
+                         f"| {_f(r['nu_reference'])} | {_f(s.get('stretch_ratio_median'))} | {_inv(r)} | {oop} |")
     return "\n".join(lines)
 
 

@@ -2,7 +2,8 @@
 
 Scenes: ``"recovery"`` (the energy limit from below, :mod:`origami_sym.equilibrium.recovery_scene`,
 with ``mode`` = bend | twist | mixed), ``"bend"`` / ``"twist"`` (:mod:`origami_sym.equilibrium.scene`,
-with ``angle`` in radians), or a path to a TOML scene file. Result (the ``--json`` object of
+with ``angle`` in radians, default 0.2), ``"stretch"`` (``angle`` is the strain, default 0.02), or a
+path to a TOML scene file. Result (the ``--json`` object of
 ``origami-sym relax``): ``design``, ``scene``, ``model`` (exponents, Hessians, fold convention),
 ``solver``, ``levels`` - one entry per l = 2^-K with ``ell, level, vertices, free_dofs, clamped,
 E_initial {str, bend, fold, total}, E_final {...}, iterations, grad_norm, converged, solver``
@@ -19,7 +20,7 @@ import numpy as np
 from origami_sym.equilibrium.newton import SOLVERS, NewtonOptions
 from origami_sym.errors import SceneError
 
-SCENES = ("recovery", "bend", "twist")
+SCENES = ("recovery", "bend", "twist", "stretch")
 MODES = ("bend", "twist", "mixed")
 
 
@@ -83,10 +84,11 @@ def _scene_pattern(design, ell, cells):
     return pattern_for(design, ell, M, N)
 
 
-def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep):
+def _loaded_level(design, plan, level, model, cells, fold_convention, options, keep, predictor):
     """One relaxation; ``design`` is a Design (pattern at l = 2^-level) or a FOLD pattern."""
     from origami_sym.barhinge.fold import FoldPattern
     from origami_sym.equilibrium.assembly import System
+    from origami_sym.equilibrium.scene import stretch_translation
     from origami_sym.equilibrium.solve import relax
     from origami_sym.equilibrium.surface import effective_surface
     from origami_sym.kinematics.numeric import NumericMechanism
@@ -100,22 +102,27 @@ def _loaded_level(design, plan, level, model, cells, fold_convention, options, k
     x = pattern.reference()
     clamps, forces = plan.build(pattern, x)
     system = System(pattern, model, fold_convention=fold_convention)
-    y, summary = relax(system, x, clamps, forces=forces, load_steps=plan.load_steps, options=options)
+    y, summary = relax(system, x, clamps, forces=forces, load_steps=plan.load_steps, options=options,
+                       predictor=predictor)
     surf = effective_surface(pattern, x, y)
     arrays = surf.pop("arrays") if surf is not None else None
     nu = _nu_reference(pattern) if isinstance(design, FoldPattern) else float(NumericMechanism(design).state(0.0).nu)
     row = {"ell": ell, "level": level, **summary, "clamps": [c.label for c in clamps], "effective_surface": surf,
            "nu_reference": nu, "signGC_bend_expected": None if nu is None else int(np.sign(nu)),
            "signGC_twist_expected": -1}
+    if plan.kind == "stretch":
+        # a mechanism stretched along u0 has -eps_u/eps_v = nu (eq:PoissonsRatioDesign), -eps_v/eps_u = 1/nu
+        row["stretch"] = {"strain": plan.angle, "translation": stretch_translation(pattern, plan.angle).tolist(),
+                          "nu_reference_inverse": None if not nu else 1.0 / nu}
     if keep:
         row["arrays"] = {"pattern": pattern, "x": x, "initial": x, "relaxed": y,
                          "clamped": system.clamped.reshape(pattern.shape), "surface": arrays}
     return row
 
 
-def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alpha_s=-3.0, alpha_f=1.0,
+def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=None, alpha_s=-3.0, alpha_f=1.0,
               bending_hessian=None, fold_convention="both", cells=None, load_steps=None, gtol=1e-10,
-              max_iter=60, solver="auto", out=None, keep=False):
+              max_iter=60, solver="auto", out=None, keep=False, predictor="secant"):
     """Relax ``design`` (DESIGN text, a Design, or a FOLD file of a parallelogram pattern) in
     ``scene`` for l = 2^-K, K in ``levels`` (a FOLD pattern is relaxed once, at its own l).
 
@@ -125,10 +132,14 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     ``solver``: "auto" (default: CHOLMOD when cvxopt is installed, else SuperLU with nested
     dissection), "cholmod", "cholmod-nd", "superlu-nd", "superlu" or "pardiso" (see
     :mod:`origami_sym.equilibrium.linear`).
+    ``angle``: bend / twist angle in radians (default 0.2), stretch strain (default 0.02).
+    ``predictor``: start of each load step's Newton solve - "secant" (default: the previous
+    equilibrium plus the last converged increment, :mod:`origami_sym.equilibrium.solve`) or "none".
     ``keep=True`` keeps the vertex arrays under ``levels[k]["arrays"]`` (not JSON)."""
     from origami_sym.designs.hessian import parse_hessian
     from origami_sym.equilibrium.assembly import CONVENTIONS
-    from origami_sym.equilibrium.scene import bend, load_scene_file, twist
+    from origami_sym.equilibrium.scene import BUILTIN, DEFAULT_ANGLE, load_scene_file
+    from origami_sym.equilibrium.solve import PREDICTORS
 
     settings = {}
     if isinstance(scene, (str, os.PathLike)) and str(scene).endswith(".toml"):
@@ -154,6 +165,8 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
     cells = settings.get("cells", cells)
     if mode not in MODES:
         raise SceneError(f"unknown mode {mode!r}; modes are {', '.join(MODES)}")
+    if predictor not in PREDICTORS:
+        raise SceneError(f"unknown predictor {predictor!r}; predictors are {', '.join(PREDICTORS)}")
     out = _prepare_out(out)
     if _is_fold(design) and scene_name == "recovery":
         raise SceneError("a FOLD pattern carries no soft mode to recover: use --scene bend, twist or a scene file")
@@ -162,11 +175,14 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
         levels = [None]
     model = _model(alpha_s, alpha_f, bending_hessian)
     options = NewtonOptions(gtol=gtol, max_iter=max_iter, solver=solver)
+    if plan is None and scene_name in BUILTIN:
+        angle = DEFAULT_ANGLE[scene_name] if angle is None else angle
+        plan = BUILTIN[scene_name](angle)  # checks the angle before any computation
     model_info = {"alpha_s": model.alpha_s, "alpha_b": model.alpha_b, "alpha_f": model.alpha_f,
                   "stretching_hessian": model.phi_str.H.tolist(), "bending_hessians": model.bending_hessians.tolist(),
                   "fold_hessian": model.phi_fold.H.tolist(), "fold_convention": fold_convention}
     result = {"design": d.label if hasattr(d, "label") else str(design), "scene": scene_name, "model": model_info,
-              "solver": SOLVERS[options.solver]}
+              "solver": SOLVERS[options.solver], "predictor": predictor}
     keep_arrays = keep or out is not None
     if scene_name == "recovery":
         from origami_sym.equilibrium.recovery_scene import recovery_study
@@ -176,12 +192,13 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=0.2, alp
         study = recovery_study(m, levels, model, fold_convention, options, keep=keep_arrays)
         result.update(mode=mode, E_eff=study["E_eff"], orders=study["orders"], levels=study["levels"])
     else:
-        if plan is None:
-            plan = bend(angle) if scene_name == "bend" else twist(angle)
+        if scene_name in BUILTIN:
             if load_steps is not None:
                 plan.load_steps = load_steps
             result["angle"] = angle
-        result["levels"] = [_loaded_level(d, plan, k, model, cells, fold_convention, options, keep_arrays)
+        elif plan.kind in BUILTIN:
+            result["angle"] = plan.angle  # kind = ... in the scene file
+        result["levels"] = [_loaded_level(d, plan, k, model, cells, fold_convention, options, keep_arrays, predictor)
                             for k in levels]
     if out is not None:
         from origami_sym.equilibrium.report import write_outputs

@@ -8,10 +8,16 @@ A :class:`ScenePlan` turns a pattern (and its initial vertices) into a list of
   end of a circular arc of turning angle phi (rotation by phi about the axis along v0 through the
   arc centre): the boundary data of uniform bending of the midline, without stretching it;
 * ``twist(phi)``: rotate the left and right strips by -phi/2 and +phi/2 about the axis along u0
-  through their centroids.
+  through their centroids;
+* ``stretch(strain)``: clamp the left strip and translate the right one in-plane along u0 by
+  strain L1 |u0~| (L1 = M l, the pattern's extent in the lattice coordinate along u0, i.e. the
+  plate's domain [0, M l] x [0, N l]; u0~ the projection of u0 = t1 - t3): the plate's
+  ``stretch`` (origami_sym.plate.scene), the in-plane Poisson effect (default strain 0.02).
 
 A scene file (TOML, parsed with tomllib, nothing evaluated)::
 
+    kind = "stretch"            # optional: a built-in scene (bend | twist | stretch) with its own
+    angle = 0.02                # clamps, angle (radians) or strain (stretch); then no [[clamp]] table
     design = "miura()"          # optional, DESIGN syntax; the command line's DESIGN wins
     levels = [3, 4]             # optional, l = 2^-K
     cells = [15, 15]            # optional, M x N cells (default 4/l - 1 each)
@@ -82,6 +88,8 @@ class ScenePlan:
             clamps = _bend(pattern, y0, self.angle)
         elif self.kind == "twist":
             clamps = _twist(pattern, y0, self.angle)
+        elif self.kind == "stretch":
+            clamps = _stretch(pattern, y0, self.angle)
         else:
             clamps = [_clamp_from_spec(pattern, y0, s, k) for k, s in enumerate(self.clamp_specs)]
         forces = None
@@ -103,8 +111,8 @@ def bc_mask(clamps, pattern):
 
 
 def _finite_angle(angle):
-    if not (isinstance(angle, (int, float)) and math.isfinite(angle)):
-        raise SceneError(f"scene angle must be a finite number (radians), got {angle!r}")
+    if isinstance(angle, bool) or not (isinstance(angle, (int, float)) and math.isfinite(angle)):
+        raise SceneError(f"scene angle must be a finite number (radians; the strain for stretch), got {angle!r}")
     return float(angle)
 
 
@@ -148,6 +156,22 @@ def _twist(pattern, y0, phi):
             bc.Clamp(right, bc.Motion(u, phi / 2, y0[right].mean(axis=0)), f"right side rotated {phi / 2:g} about u0")]
 
 
+def stretch_translation(pattern, strain):
+    """The right strip's translation of ``stretch(strain)``: strain L1 |u0~| along u0 (unit,
+    in-plane), L1 = M l - the plate's ``stretch_shift`` on the plate domain of this pattern."""
+    u0 = pattern.t_r[0] - pattern.t_r[2]
+    L1 = pattern.M * pattern.ell * float(np.hypot(u0[0], u0[1]))
+    return strain * L1 * lattice_axes(pattern)[0]
+
+
+def _stretch(pattern, y0, strain):
+    left, right = bc.side(pattern, "left", 1), bc.side(pattern, "right", 1)
+    shift = stretch_translation(pattern, strain)
+    return [bc.Clamp(left, None, "left side"),
+            bc.Clamp(right, bc.Motion(translation=shift),
+                     f"right side translated by strain {strain:g} x L1 |u0~| along u0")]
+
+
 def bend(angle):
     return ScenePlan("bend", _finite_angle(angle))
 
@@ -156,8 +180,16 @@ def twist(angle):
     return ScenePlan("twist", _finite_angle(angle))
 
 
+def stretch(strain):
+    return ScenePlan("stretch", _finite_angle(strain))
+
+
+BUILTIN = {"bend": bend, "twist": twist, "stretch": stretch}
+DEFAULT_ANGLE = {"bend": 0.2, "twist": 0.2, "stretch": 0.02}  # radians; stretch: the strain
+
+
 # -- scene files --------------------------------------------------------------------------------
-TOP_KEYS = {"design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
+TOP_KEYS = {"kind", "angle", "design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
 MODEL_KEYS = {"alpha_s", "alpha_f", "bending_hessian", "fold_convention"}
 CLAMP_KEYS = {"side", "strip", "indices", "centre", "corner_panel", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
@@ -321,7 +353,8 @@ def load_scene_file(path):
         settings["fold_convention"] = model["fold_convention"]
     clamps = data.get("clamp", [])
     forces = data.get("force", [])
-    if not isinstance(clamps, list) or not clamps:
+    kind = _file_kind(data)
+    if kind is None and (not isinstance(clamps, list) or not clamps):
         raise SceneError("a scene file needs at least one [[clamp]] table (otherwise every rigid motion is free)")
     for k, c in enumerate(clamps):
         check_keys(c, CLAMP_KEYS, f"clamp[{k}]")
@@ -350,7 +383,25 @@ def load_scene_file(path):
         for name in ("vector", "density"):
             if name in f:
                 vector3(f[name], f"force[{k}].{name}")
+    if kind is not None:
+        angle = finite_number(data.get("angle", DEFAULT_ANGLE[kind]), "angle")
+        return ScenePlan(kind, angle, [], forces, steps, moments), settings
     return ScenePlan("file", 0.0, clamps, forces, steps, moments), settings
 
 
-__all__ = ["ScenePlan", "bend", "lattice_axes", "load_scene_file", "twist"]
+def _file_kind(data):
+    """``kind = bend | twist | stretch`` of a scene file (None: the file's own [[clamp]] tables)."""
+    kind = data.get("kind")
+    if kind is None:
+        if "angle" in data:
+            raise SceneError("angle needs kind = bend | twist | stretch (the file's [[clamp]] tables carry their own motions)")
+        return None
+    if not isinstance(kind, str) or kind not in BUILTIN:
+        raise SceneError(f"kind must be one of {', '.join(BUILTIN)}, got {kind!r}")
+    if "clamp" in data:
+        raise SceneError(f"kind = {kind!r} clamps its own sides: drop the [[clamp]] tables (or drop kind)")
+    return kind
+
+
+__all__ = ["BUILTIN", "DEFAULT_ANGLE", "ScenePlan", "bend", "lattice_axes", "load_scene_file", "stretch",
+           "stretch_translation", "twist"]

@@ -10,7 +10,9 @@ twist K < 0.
 
 Poisson effect: the stretches of Y along the lattice directions relative to the reference,
 eps_u = |Y_m| / |X_m| - 1 and eps_v = |Y_n| / |X_n| - 1, give -eps_u / eps_v, to compare with
-nu(theta) of eq:PoissonsRatioDesign (the ratio of a mechanism motion); and the normal
+nu(theta) of eq:PoissonsRatioDesign (the ratio of a mechanism motion), and its inverse
+-eps_v / eps_u, the Poisson ratio of a stretch along u0 (the ``stretch`` scene; a mechanism
+gives 1 / nu); and the normal
 curvatures k_u = II(Y_m, Y_m)/I(Y_m, Y_m), k_v along the two directions give the out-of-plane
 ratio -k_v / k_u. A soft bending mode of the effective theory (tau = 0) has
 k_u / k_v = nu(theta) (eq:curvaturesToStrains, from the bending rows of eq:bendingTwistingModes),
@@ -67,6 +69,7 @@ def effective_surface(pattern, x, y, interior=1):
     s = slice(interior, -interior) if interior else slice(None)
     K, k_u, k_v, k_min, k_max, eps_u, eps_v = (a[s, s] for a in (K, k_u, k_v, k_min, k_max, eps_u, eps_v))
     big = np.abs(eps_v) > 0.1 * np.max(np.abs(eps_v))
+    along = np.abs(eps_u) > 0.1 * np.max(np.abs(eps_u))
     curved = np.abs(k_u) > 0.1 * np.max(np.abs(k_u))
     return {
         "cells": list(Y.shape[:2]),
@@ -78,6 +81,9 @@ def effective_surface(pattern, x, y, interior=1):
         "out_of_plane_ratio_median": float(np.median(-k_v[curved] / k_u[curved])) if curved.any() else None,
         "eps_u_median": float(np.median(eps_u)), "eps_v_median": float(np.median(eps_v)),
         "in_plane_ratio_median": float(np.median(-eps_u[big] / eps_v[big])) if big.any() else None,
+        # the stretch scene's Poisson ratio, over the cells where eps_u is not small
+        "stretch_ratio_median": float(np.median(-eps_v[along] / eps_u[along])) if along.any() else None,
+        "stretch_ratio_of_medians": float(-np.median(eps_v) / np.median(eps_u)) if np.median(eps_u) else None,
         "arrays": {"Y": Y, "K": K},
     }
 

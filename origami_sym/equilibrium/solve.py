@@ -120,6 +120,7 @@ def relax(system, y0, clamps, forces=None, load_steps=None, options=None, predic
         "step_iterations": [int(r.iterations) for r in reports],
         "solver": last.solver, "fold_convention": system.fold_convention,
         "seconds": float(sum(r.seconds for r in reports)),
+        "timings": {k: float(sum(r.timings.get(k, 0.0) for r in reports)) for k in last.timings},
         "history": [h for r in reports for h in r.history],
     }
     return y, summary

@@ -1,0 +1,94 @@
+"""The bar-and-hinge side of the plate validation (issue 13, item 4): bend 0.5, twist 0.4, stretch
+0.02 for miura / eggbox / generic at every level that was run. Reads
+docs/relax/scenes/<design>_<scene>[_l<K>]/table.json and writes validation.md (the table) and
+validation.png (the trends with l). From the repository root:
+
+    PYTHONPATH=. python3 docs/relax/scenes/validation.py
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+HERE = pathlib.Path(__file__).resolve().parent
+DESIGNS = ("miura", "eggbox", "generic")
+SCENES = ("bend", "twist", "stretch")
+
+
+def rows():
+    out = []
+    for d in DESIGNS:
+        for s in SCENES:
+            for suffix in ("", "_l4", "_l5", "_l6"):
+                p = HERE / f"{d}_{s}{suffix}" / "table.json"
+                if p.exists():
+                    r = json.loads(p.read_text())
+                    out += [(d, s, r, lv) for lv in r["levels"]]
+    return out
+
+
+def _g(x, f="{:+.3f}"):
+    return "n/a" if x is None else f.format(x)
+
+
+def table(data):
+    lines = ["| design | scene | l | converged | Newton its (steps) | Newton s | E_final str / bend / fold / total "
+             "| E_str/E_bend | K median | fraction K < 0 | sign eq:signGC | k_u median | k_v median | -k_v/k_u "
+             "| -eps_u/eps_v (nu(0)) | -eps_v/eps_u (1/nu(0)) | eps_u median |",
+             "|" + "---|" * 17]
+    for d, s, r, lv in data:
+        e, sf, nu = lv["E_final"], lv["effective_surface"], lv["nu_reference"]
+        expected = -1 if s == "twist" else (int(nu > 0) * 2 - 1 if s == "bend" else None)
+        stretch = sf.get("stretch_ratio_median")
+        lines.append(
+            f"| {d} | {s} {r.get('angle', '')} | 2^-{lv['level']} | {lv['converged']} | {lv['iterations']} ({lv['load_steps']}) "
+            f"| {lv['seconds']:.0f} | {e['str']:.4g} / {e['bend']:.4g} / {e['fold']:.3g} / {e['total']:.5g} "
+            f"| {e['str'] / e['bend']:.2f} | {sf['gauss_curvature_median']:+.3e} | {sf['gauss_curvature_fraction_negative']:.2f} "
+            f"| {_g(expected, '{:+d}')} | {sf['k_u_median']:+.3e} | {sf['k_v_median']:+.3e} "
+            f"| {_g(sf['out_of_plane_ratio_median'])} | {_g(sf['in_plane_ratio_median'])} ({nu:+.3f}) "
+            f"| {_g(stretch)} ({1 / nu:+.3f}) | {sf['eps_u_median']:+.2e} |")
+    return "\n".join(lines)
+
+
+def plot(data, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    colours = {"miura": "C0", "eggbox": "C1", "generic": "C2"}
+    for d in DESIGNS:
+        for ax, s, key, label in ((axes[0], "bend", "out_of_plane_ratio_median", "-k_v/k_u (bend)"),
+                                  (axes[1], "twist", "gauss_curvature_median", "K median (twist)"),
+                                  (axes[2], "stretch", "stretch_ratio_median", "-eps_v/eps_u (stretch)")):
+            pts = sorted((lv["ell"], lv["effective_surface"][key], lv["nu_reference"]) for dd, ss, _, lv in data
+                         if dd == d and ss == s and lv["effective_surface"].get(key) is not None)
+            if not pts:
+                continue
+            ells, vals, nus = zip(*pts)
+            ax.semilogx(ells, vals, "o-", color=colours[d], label=d)
+            target = {"bend": -1 / nus[0], "twist": None, "stretch": 1 / nus[0]}[s]
+            if target is not None:
+                ax.axhline(target, color=colours[d], ls=":", lw=1)
+            ax.set_title(label + ("; dotted: soft mode -1/nu" if s == "bend" else
+                                  "; dotted: mechanism 1/nu" if s == "stretch" else ""), fontsize=9)
+    for ax in axes:
+        ax.set_xlabel("cell size l")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_ylim(-3, 4.5)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    data = rows()
+    (HERE / "validation.md").write_text("<!-- written by docs/relax/scenes/validation.py -->\n" + table(data) + "\n")
+    plot(data, HERE / "validation.png")
+
+
+if __name__ == "__main__":
+    main()

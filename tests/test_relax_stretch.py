@@ -154,3 +154,22 @@ def test_secant_predictor_falls_back_when_the_extrapolation_is_worse():
     # a zero increment: the predictor is the plain start itself, taken, with the same tolerance
     start, opts, used = solve._secant_start(system, plain, x, x, mask, None, options)
     assert used and np.array_equal(start, plain) and opts.gtol == pytest.approx(options.gtol, rel=1e-12)
+
+
+def test_cli_stretch_json_and_table(tmp_path, capsys):
+    """``origami-sym relax DESIGN --scene stretch --angle S --json`` prints the stretch record; the
+    default strain is 0.02 (the plate's) when --angle is not given."""
+    import json
+
+    from origami_sym.cli import main
+
+    assert main(["relax", "eggbox()", "--scene", "stretch", "--angle", "0.01", "--levels", "2", "--cells", "5", "5",
+                 "--json", "--out", str(tmp_path / "out")]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["scene"] == "stretch" and doc["angle"] == 0.01 and doc["predictor"] == "secant"
+    assert doc["levels"][0]["stretch"]["strain"] == 0.01
+    assert "-eps_v/eps_u" in (tmp_path / "out" / "table.md").read_text()
+    assert main(["relax", "eggbox()", "--scene", "stretch", "--levels", "2", "--cells", "5", "5", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["angle"] == 0.02
+    assert main(["relax", "eggbox()", "--scene", "stretch", "--angle", "nan"]) == 2
+    assert "finite number" in capsys.readouterr().err

@@ -1,15 +1,26 @@
 """The bar-and-hinge side of the plate validation (issue 13, item 4): bend 0.5, twist 0.4, stretch
 0.02 for miura / eggbox / generic at every level that was run. Reads
 docs/relax/scenes/<design>_<scene>[_l<K>]/table.json and writes validation.md (the table) and
-validation.png (the trends with l). From the repository root:
+validation.png (the trends with l). Where the run's reference_<K>.fold and relaxed_<K>.fold are
+present (they are not committed: rerun the command to get them), the statistics over the central
+half of the cells (cells at least M/4 from every border, where the free edges' boundary layers
+have decayed) are added from them and kept in validation.json (an earlier run's values are kept
+when the FOLD files are gone). From the repository root:
 
-    PYTHONPATH=. python3 docs/relax/scenes/validation.py
+    PYTHONPATH=. python3 docs/relax/scenes/validation.py [--fold-dir DIR]
+
+(--fold-dir: a directory with more <folder>/reference_<K>.fold, relaxed_<K>.fold, e.g. a rerun of
+the committed 2^-3 cases with --out DIR/<design>_<scene>.)
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import pathlib
+from types import SimpleNamespace
+
+import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 DESIGNS = ("miura", "eggbox", "generic")
@@ -24,8 +35,33 @@ def rows():
                 p = HERE / f"{d}_{s}{suffix}" / "table.json"
                 if p.exists():
                     r = json.loads(p.read_text())
-                    out += [(d, s, r, lv) for lv in r["levels"]]
+                    out += [(d, s, r, dict(lv, folder=p.parent.name)) for lv in r["levels"]]
     return out
+
+
+def _vertices(path):
+    doc = json.loads(path.read_text())
+    ij = np.asarray(doc["vertices_origamisym:ij"]) + 1
+    out = np.zeros(tuple(ij.max(axis=0) + 1) + (3,))
+    out[ij[:, 0], ij[:, 1]] = doc["vertices_coords"]
+    return out
+
+
+def centre_half(folders, level):
+    """K median, fraction K < 0, k_u, k_v over the central half of the cells, or None."""
+    from origami_sym.equilibrium.surface import effective_surface
+
+    for folder in folders:
+        ref, rel = folder / f"reference_{level}.fold", folder / f"relaxed_{level}.fold"
+        if ref.exists() and rel.exists():
+            break
+    else:
+        return None
+    x, y = _vertices(ref), _vertices(rel)
+    M, N = (x.shape[0] - 1) // 2, (x.shape[1] - 1) // 2
+    s = effective_surface(SimpleNamespace(M=M, N=N), x, y, interior=min(M, N) // 4)
+    return {k: s[k] for k in ("cells", "gauss_curvature_median", "gauss_curvature_fraction_negative", "k_u_median",
+                              "k_v_median", "stretch_ratio_median", "in_plane_ratio_median")}
 
 
 def _g(x, f="{:+.3f}"):
@@ -84,9 +120,32 @@ def plot(data, path):
     plt.close(fig)
 
 
+def centre_table(data, fold_dir):
+    store = HERE / "validation.json"
+    known = json.loads(store.read_text()) if store.exists() else {}
+    lines = ["| design | scene | l | cells (central half) | K median | fraction K < 0 | k_u median | k_v median "
+             "| -eps_v/eps_u |", "|" + "---|" * 9]
+    for d, s, _, lv in data:
+        key = f"{lv['folder']}:{lv['level']}"
+        folders = [HERE / lv["folder"]] + ([pathlib.Path(fold_dir) / lv["folder"]] if fold_dir else [])
+        c = centre_half(folders, lv["level"]) or known.get(key)
+        if c is None:
+            continue
+        known[key] = c
+        lines.append(f"| {d} | {s} | 2^-{lv['level']} | {c['cells'][0] - 2 - 2 * (min(c['cells']) // 4)}^2 "
+                     f"| {c['gauss_curvature_median']:+.3e} | {c['gauss_curvature_fraction_negative']:.2f} "
+                     f"| {c['k_u_median']:+.3e} | {c['k_v_median']:+.3e} | {_g(c['stretch_ratio_median'])} |")
+    store.write_text(json.dumps(known, indent=1, sort_keys=True) + "\n")
+    return "\n".join(lines)
+
+
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fold-dir", default=None)
     data = rows()
-    (HERE / "validation.md").write_text("<!-- written by docs/relax/scenes/validation.py -->\n" + table(data) + "\n")
+    text = (table(data) + "\n\nCentral half of the cells (from the FOLD files):\n\n"
+            + centre_table(data, ap.parse_args().fold_dir))
+    (HERE / "validation.md").write_text("<!-- written by docs/relax/scenes/validation.py -->\n" + text + "\n")
     plot(data, HERE / "validation.png")
 
 

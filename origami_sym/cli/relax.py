@@ -30,6 +30,8 @@ def add_parser(sub):
                    help="bend/twist/stretch: cells of the sheet (default 4/l - 1 each)")
     p.add_argument("--load-steps", type=int, default=None, metavar="N",
                    help="load steps (default: one per 0.05 rad of prescribed rotation)")
+    p.add_argument("--max-iter", type=int, default=60, metavar="N",
+                   help="Newton iterations per load step (default: %(default)s)")
     p.add_argument("--predictor", choices=("secant", "none"), default="secant",
                    help="start of each load step: secant = previous equilibrium + last converged increment "
                         "(clamps exact), none = previous equilibrium (default: %(default)s)")
@@ -61,7 +63,7 @@ def run(args) -> int:
                        alpha_s=args.alpha_s, alpha_f=args.alpha_f, bending_hessian=args.bending_hessian,
                        fold_convention=args.fold_convention, cells=args.cells, load_steps=args.load_steps,
                        gtol=args.gtol, solver=args.solver, out=args.out,
-                       predictor=args.predictor)
+                       predictor=args.predictor, max_iter=args.max_iter)
     if args.json:
         for r in result["levels"]:
             r.pop("history", None)

@@ -165,6 +165,8 @@ def run_relax(design, scene="recovery", mode="bend", levels=(3,), angle=None, al
     cells = settings.get("cells", cells)
     if mode not in MODES:
         raise SceneError(f"unknown mode {mode!r}; modes are {', '.join(MODES)}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise SceneError(f"max_iter (Newton iterations per load step) must be a whole number >= 1, got {max_iter!r}")
     if predictor not in PREDICTORS:
         raise SceneError(f"unknown predictor {predictor!r}; predictors are {', '.join(PREDICTORS)}")
     out = _prepare_out(out)

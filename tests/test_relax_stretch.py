@@ -111,6 +111,8 @@ def test_non_finite_strain_is_refused_before_any_computation():
         run_relax("miura()", scene="stretch", angle=float("inf"))
     with pytest.raises(SceneError, match="unknown predictor"):
         run_relax("miura()", scene="stretch", predictor="tangent")
+    with pytest.raises(SceneError, match="max_iter"):
+        run_relax("miura()", scene="stretch", max_iter=0)
 
 
 def _small_bend_system():

@@ -99,19 +99,23 @@ def plot(data, path):
         for ax, s, key, label in ((axes[0], "bend", "out_of_plane_ratio_median", "-k_v/k_u (bend)"),
                                   (axes[1], "twist", "gauss_curvature_median", "K median (twist)"),
                                   (axes[2], "stretch", "stretch_ratio_median", "-eps_v/eps_u (stretch)")):
-            pts = sorted((lv["ell"], lv["effective_surface"][key], lv["nu_reference"]) for dd, ss, _, lv in data
+            pts = sorted((lv["ell"], lv["effective_surface"][key], lv["nu_reference"], lv["converged"])
+                         for dd, ss, _, lv in data
                          if dd == d and ss == s and lv["effective_surface"].get(key) is not None)
             if not pts:
                 continue
-            ells, vals, nus = zip(*pts)
-            ax.semilogx(ells, vals, "o-", color=colours[d], label=d)
+            ells, vals, nus, conv = zip(*pts)
+            ax.semilogx(ells, vals, "-", color=colours[d], label=d)
+            for e, v, c in zip(ells, vals, conv):  # open marker: the solve did not converge
+                ax.plot(e, v, "o", color=colours[d], mfc=colours[d] if c else "none")
             target = {"bend": -1 / nus[0], "twist": None, "stretch": 1 / nus[0]}[s]
             if target is not None:
                 ax.axhline(target, color=colours[d], ls=":", lw=1)
             ax.set_title(label + ("; dotted: soft mode -1/nu" if s == "bend" else
                                   "; dotted: mechanism 1/nu" if s == "stretch" else ""), fontsize=9)
     for ax in axes:
-        ax.set_xlabel("cell size l")
+        ax.set_xlim(0.025, 0.16)
+        ax.set_xlabel("cell size l (open marker: not converged)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     axes[0].set_ylim(-3, 4.5)

@@ -291,6 +291,31 @@ def test_scene_file_uses_the_relax_vocabulary(tmp_path):
         load_scene_file(f)
 
 
+def test_one_scene_file_drives_both_models(tmp_path):
+    """kind/angle and both models' [model] keys are read alike by relax and the plate."""
+    from origami_sym.equilibrium.scene import load_scene_file as relax_scene
+    from origami_sym.plate.scene import builtin, load_scene_file
+
+    f = tmp_path / "s.toml"
+    f.write_text('kind = "stretch"\nangle = 0.03\n[model]\nalpha_s = -3.0\nfold_energy_scale = 0.125\n')
+    plan, settings = relax_scene(f)
+    assert (plan.kind, plan.angle, settings["alpha_s"]) == ("stretch", 0.03, -3.0)
+    sc = load_scene_file(f)
+    ref = builtin("stretch", 0.03)
+    assert (sc.kind, sc.angle, sc.settings["fold_energy_scale"]) == ("stretch", 0.03, 0.125)
+    assert [(c.side, c.clamped, tuple(c.shift)) for c in sc.clamps] == [(c.side, c.clamped, tuple(c.shift))
+                                                                       for c in ref.clamps]
+    f.write_text('kind = "bend"\n')  # no angle: relax's default in both
+    assert relax_scene(f)[0].angle == load_scene_file(f).angle == 0.2
+    for text, match in (('kind = "bend"\n[[clamp]]\nside = "left"\n', "not both"),
+                        ('kind = "shear"\n', "kind must be one of"),
+                        ('angle = 0.1\n[[clamp]]\nside = "left"\n', "angle needs kind"),
+                        ('[[clamp]]\nside = "left"\n[[moment]]\nside = "right"\n', "pattern vertices")):
+        f.write_text(text)
+        with pytest.raises(PlateError, match=match):
+            load_scene_file(f)
+
+
 # -- CLI and files ------------------------------------------------------------------------------------
 def test_cli_json_and_vtu(tmp_path):
     meshio = pytest.importorskip("meshio")

@@ -191,6 +191,8 @@ DEFAULT_ANGLE = {"bend": 0.2, "twist": 0.2, "stretch": 0.02}  # radians; stretch
 # -- scene files --------------------------------------------------------------------------------
 TOP_KEYS = {"kind", "angle", "design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
 MODEL_KEYS = {"alpha_s", "alpha_f", "bending_hessian", "fold_convention"}
+# one scene file drives both models: the plate's own [model] key (origami_sym.plate) is accepted, and ignored here
+SCENE_MODEL_KEYS = MODEL_KEYS | {"fold_energy_scale"}
 CLAMP_KEYS = {"side", "strip", "indices", "centre", "corner_panel", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
 TRANSLATE_KEYS = {"vector"}
@@ -340,7 +342,7 @@ def load_scene_file(path):
             raise SceneError(f"cells must be [M, N], got {c!r}")
         settings["cells"] = [_count(v, "cells", 3) for v in c]
     model = data.get("model", {})
-    check_keys(model, MODEL_KEYS, "[model]")
+    check_keys(model, SCENE_MODEL_KEYS, "[model]")
     for key in ("alpha_s", "alpha_f"):
         if key in model:
             settings[key] = finite_number(model[key], f"model.{key}")

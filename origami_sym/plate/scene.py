@@ -19,8 +19,10 @@ ignored only where relax defines them: ``levels``, ``load_steps``, ``model``): `
 [x, y, z]) and ``[clamp.translate]`` (vector); ``[[force]]`` with ``all = true`` and ``density``
 (force per unit reference area); ``[model] fold_energy_scale = S`` (the plate's folding energy
 S int W_fold(theta) dA, docs/plate/model.md; relax's own ``[model]`` keys are accepted and ignored).
-``strip`` / ``indices`` sets and point forces (``vector``) name
-pattern vertices, which the plate does not have: they are refused with a message saying so.
+``kind = "bend" | "twist" | "stretch"`` with ``angle`` (relax's default when absent) instead of
+``[[clamp]]`` tables gives the built-in load case, as in relax. ``strip`` / ``indices`` sets, point
+forces (``vector``) and ``[[moment]]`` tables name pattern vertices, which the plate does not have:
+they are refused with a message saying so.
 """
 
 from __future__ import annotations
@@ -31,16 +33,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.equilibrium.scene import MODEL_KEYS, check_keys, finite_number, read_toml, vector3
+from origami_sym.equilibrium.scene import DEFAULT_ANGLE as FILE_DEFAULT_ANGLE
+from origami_sym.equilibrium.scene import SCENE_MODEL_KEYS, check_keys, finite_number, read_toml, vector3
 from origami_sym.errors import PlateError
 
 BUILTIN = ("bend", "twist", "stretch", "recovery")
-TOP_KEYS = {"design", "levels", "cells", "load_steps", "model", "clamp", "force"}
+TOP_KEYS = {"kind", "angle", "design", "levels", "cells", "load_steps", "model", "clamp", "force", "moment"}
 CLAMP_KEYS = {"side", "strip", "indices", "cells", "rotate", "translate"}
 ROTATE_KEYS = {"axis", "angle", "centre"}
 TRANSLATE_KEYS = {"vector"}
 FORCE_KEYS = {"side", "indices", "all", "cells", "vector", "density"}
-PLATE_MODEL_KEYS = MODEL_KEYS | {"fold_energy_scale"}  # relax's keys (ignored here) and the plate's own
 DEFAULT_ANGLE = {"bend": 0.3, "twist": 0.3, "stretch": 0.02}
 
 
@@ -122,13 +124,18 @@ def load_scene_file(path):
     _check_keys(data, TOP_KEYS, f"scene file {path.name}")
     settings = {k: data[k] for k in ("design", "levels", "cells") if k in data}
     model = data.get("model", {})
-    _check_keys(model, PLATE_MODEL_KEYS, "[model]")
+    _check_keys(model, SCENE_MODEL_KEYS, "[model]")  # relax's keys are ignored here
     if "fold_energy_scale" in model:
         scale = _finite(model["fold_energy_scale"], "model.fold_energy_scale")
         if scale < 0:
             raise PlateError(f"model.fold_energy_scale must be >= 0, got {scale!r}")
         settings["fold_energy_scale"] = scale
-    clamps = []
+    if data.get("moment"):
+        raise PlateError("[[moment]] tables load pattern vertices, which the plate does not have")
+    kind = _file_kind(data)
+    # a file's kind without an angle takes relax's default, so that one file moves both models alike
+    angle = data.get("angle", FILE_DEFAULT_ANGLE.get(kind))
+    clamps = builtin(kind, angle).clamps if kind is not None else []
     for k, spec in enumerate(data.get("clamp", [])):
         where = f"clamp[{k}]"
         _check_keys(spec, CLAMP_KEYS, where)
@@ -166,7 +173,24 @@ def load_scene_file(path):
         body = f if body is None else body + f
     if not clamps:
         raise PlateError(f"scene file {path.name} clamps nothing: give at least one [[clamp]] with a side")
+    if kind is not None:
+        return Scene(kind, builtin(kind, angle).angle, clamps, body, settings)
     return Scene("file", 0.0, clamps, body, settings)
+
+
+def _file_kind(data):
+    """``kind = bend | twist | stretch`` of a scene file, as relax reads it (None: the file's own
+    [[clamp]] tables)."""
+    kind = data.get("kind")
+    if kind is None:
+        if "angle" in data:
+            raise PlateError("angle needs kind = bend | twist | stretch (the file's [[clamp]] tables carry their own motions)")
+        return None
+    if not isinstance(kind, str) or kind not in DEFAULT_ANGLE:
+        raise PlateError(f"kind must be one of {', '.join(DEFAULT_ANGLE)}, got {kind!r}")
+    if data.get("clamp"):
+        raise PlateError(f"kind = {kind!r} sets the clamps itself; give kind or [[clamp]] tables, not both")
+    return kind
 
 
 def resolve(scene, angle=None, mode="bend"):

@@ -30,15 +30,10 @@ import scipy.sparse as sps
 
 from origami_sym.barhinge import kernels
 from origami_sym.barhinge.energy import Quadratic
+from origami_sym.equilibrium.blocks import CHUNK, BlockPattern, Kind, scatter
 from origami_sym.errors import BarHingeError
 
 CONVENTIONS = ("both", "each")
-
-
-def _upper_pairs(k):
-    """(I, J) index lists of the upper triangle (row by row) of a k x k Hessian: the column
-    order of the generated kernels' Hessian outputs."""
-    return np.triu_indices(k)
 
 
 def _scatter_loop(slots, values, out):
@@ -129,54 +124,44 @@ class System:
 
     # -- dofs and the sparsity pattern ---------------------------------------------------------
     def set_clamped(self, clamped):
+        """Clamp the vertices of the boolean vertex mask ``clamped``; the sparsity pattern over the
+        remaining dofs is built at the first Hessian assembly (not twice when a constructor's
+        default mask is replaced before any assembly)."""
         clamped = np.asarray(clamped, dtype=bool).reshape(-1)
         if clamped.shape != (self.n_vertices,):
             raise BarHingeError(f"clamped mask has {clamped.size} entries, the pattern has {self.n_vertices} vertices")
         self.clamped = clamped
-        free_dof = np.repeat(~clamped, 3)
-        self.free = np.flatnonzero(free_dof)
+        self.free = np.flatnonzero(np.repeat(~clamped, 3))
         self.n_free = len(self.free)
-        fmap = -np.ones(3 * self.n_vertices, dtype=np.int64)
-        fmap[self.free] = np.arange(self.n_free)
-        self._fmap = fmap
         cross = (self.fold_beta >= 0) & (self.fold_gamma >= 0)
         self._cross = np.flatnonzero(cross) if self.Hf[0, 1] != 0 else np.zeros(0, dtype=np.int64)
-        pd, hd = _dofs(self.panel_vertices), _dofs(self.hinge_vertices)
-        nf = self.n_free
-        # element upper-triangle entries -> global (row, col) with row <= col over free dofs;
-        # -1 marks an entry that touches a clamped dof
-        blocks = [(pd[:, _upper_pairs(12)[0]], pd[:, _upper_pairs(12)[1]]),
-                  (hd[:, _upper_pairs(15)[0]], hd[:, _upper_pairs(15)[1]])]
-        if len(self._cross):
-            b, g = hd[self.fold_beta[self._cross]], hd[self.fold_gamma[self._cross]]
-            blocks.append((np.repeat(b, 15, axis=1), np.tile(g, (1, 15))))
-        keys = []
-        for R, C in blocks:
-            fr, fc = fmap[R], fmap[C]
-            key = np.minimum(fr, fc) * nf + np.maximum(fr, fc)
-            keys.append(np.where((fr >= 0) & (fc >= 0), key, -1))
-        if len(self._cross):
-            # the cross block C enters as C + C^T: an entry on a global diagonal counts twice
-            R, C = blocks[2]
-            self._cross_factor = np.where(R == C, 2.0, 1.0)
-        upper_keys = np.unique(np.concatenate([k.ravel() for k in keys]))
-        upper_keys = upper_keys[upper_keys >= 0]
-        n_upper = len(upper_keys)
-        # slot of each element entry in the upper sums; clamped entries go to slot n_upper (dropped)
-        self._slots = [np.where(k >= 0, np.searchsorted(upper_keys, k), n_upper) for k in keys]
-        self._n_upper = n_upper
-        # full CSR pattern: the upper keys and their mirrors, sorted; each full slot reads its upper sum
-        r, c = upper_keys // nf, upper_keys % nf
-        off = r != c
-        full_r = np.concatenate([r, c[off]])
-        full_c = np.concatenate([c, r[off]])
-        source = np.concatenate([np.arange(n_upper), np.flatnonzero(off)])
-        order = np.lexsort((full_c, full_r))
-        self._full_from_upper = source[order]
-        self._indices = full_c[order].astype(np.int32)
-        self._indptr = np.searchsorted(full_r[order], np.arange(nf + 1)).astype(np.int32)
-        self.nnz = len(order)
-        self._gdofs = (pd, hd)
+        self._gdofs = (_dofs(self.panel_vertices), _dofs(self.hinge_vertices))
+        self._kinds = None
+
+    def _pattern(self):
+        """The block pattern (:mod:`.blocks`) and the full CSR structure, built once per clamp set."""
+        if self._kinds is None:
+            kinds = [Kind(self.panel_vertices), Kind(self.hinge_vertices)]
+            if len(self._cross):
+                kinds.append(Kind(self.hinge_vertices[self.fold_beta[self._cross]],
+                                  self.hinge_vertices[self.fold_gamma[self._cross]]))
+            blocks = BlockPattern(self.n_vertices, self.clamped, kinds)
+            self._blocks = (blocks.block_row.astype(np.int32), blocks.block_col.astype(np.int32))
+            self._n_sums = 9 * blocks.n_blocks
+            self._indptr, self._indices, self._full_from_upper = blocks.csr_structure()
+            self._kinds = kinds
+        return self._kinds
+
+    def block_pattern(self):
+        """(rows, cols): the upper 3 x 3 blocks (row <= col) of the Hessian over free-vertex ranks."""
+        self._pattern()
+        return self._blocks
+
+    @property
+    def nnz(self):
+        """Stored entries of the full CSR Hessian over the free dofs."""
+        self._pattern()
+        return len(self._indices)
 
     # -- evaluation ----------------------------------------------------------------------------
     def _panel_args(self, y):
@@ -223,11 +208,17 @@ class System:
 
     def derivatives(self, y):
         """Energies (E_str, E_bend, E_fold), the full gradient (3 n_vertices,), the CSR Hessian over
-        the free dofs, and the per-dof sum of |element gradient| (the round-off scale of the gradient)."""
+        the free dofs, and the per-dof sum of |element gradient| (the round-off scale of the gradient).
+
+        The element kernels run on chunks of CHUNK elements, each scattered before the next is
+        evaluated: no (elements x 78 / 120) arrays of the whole pattern are alive at once."""
         y = np.asarray(y, dtype=float)
-        E, Es, gp, hp = kernels.panel(self._panel_args(y), self.inv_lengths, self.ws, self.wb, self.Hs, self.Hb)
-        Yh = y.reshape(-1, 3)[self.hinge_vertices]
+        kinds = self._pattern()
+        Yv = y.reshape(-1, 3)
+        Yh = Yv[self.hinge_vertices]
         angle = kernels.hinge_check(Yh)
+        del Yh
+        kernels.panel_corners_check(self._panel_args(y))
         zb, zg, hb, hg, E_fold = self._fold_coefficients(angle)
         nh = len(angle)
         c1 = np.zeros(nh)  # gradient coefficient w (Hf z)_k of each hinge
@@ -236,26 +227,55 @@ class System:
             m = ids >= 0
             c1[ids[m]] += self.fold_weight[m] * h[m]
             c2[ids[m]] += self.fold_weight[m] * self.Hf[k, k]
-        # the generated hinge kernel applies the weights while the chunk is in cache
-        _, gh, hh = kernels.hinge(Yh, check=False, c1=c1, c2=c2)
         pd, hd = self._gdofs
         n = 3 * self.n_vertices
-        grad = scatter_add(pd, gp, n) + scatter_add(hd, gh, n)
-        scale = scatter_add(pd, np.abs(gp), n) + scatter_add(hd, np.abs(gh), n)
-        n_slots = self._n_upper + 1
-        upper_sum = scatter_add(self._slots[0], hp, n_slots) + scatter_add(self._slots[1], hh, n_slots)
+        grad, scale, sums = np.zeros(n), np.zeros(n), np.zeros(self._n_sums)
+        E_total = E_str = 0.0
+        Hb3 = self.Hb.ndim == 3
+        for s in _chunks(len(self.panel_vertices)):
+            E, Es, gp, hp = kernels.panel(Yv[self.panel_vertices[s]], self.inv_lengths[s], _part(self.ws, s),
+                                          _part(self.wb, s), self.Hs, self.Hb[s] if Hb3 else self.Hb, check=False)
+            E_total, E_str = E_total + float(np.sum(E)), E_str + float(np.sum(Es))
+            _accumulate(pd[s], gp, grad)
+            _accumulate(pd[s], np.abs(gp), scale)
+            scatter(kinds[0], hp, sums, s.start)
+        for s in _chunks(nh):
+            # the generated hinge kernel applies the weights while the chunk is in cache
+            _, gh, hh = kernels.hinge(Yv[self.hinge_vertices[s]], check=False, c1=c1[s], c2=c2[s])
+            _accumulate(hd[s], gh, grad)
+            _accumulate(hd[s], np.abs(gh), scale)
+            scatter(kinds[1], hh, sums, s.start)
         if len(self._cross):
             v = self._cross
             w = self.fold_weight[v] * self.Hf[0, 1]
-            # gh = c1 grad(angle): the cross block needs the unweighted gradients
-            _, ga = kernels.hinge_grad(Yh[np.concatenate([self.fold_beta[v], self.fold_gamma[v]])], check=False)
-            gb, gg = ga[:len(v)], ga[len(v):]
-            blk = w[:, None, None] * gb[:, :, None] * gg[:, None, :]
-            upper_sum += scatter_add(self._slots[2], blk.reshape(len(v), -1) * self._cross_factor, n_slots)
-        data = upper_sum[self._full_from_upper]
+            for s in _chunks(len(v)):
+                # gh = c1 grad(angle): the cross block needs the unweighted gradients
+                _, gb = kernels.hinge_grad(Yv[self.hinge_vertices[self.fold_beta[v[s]]]], check=False)
+                _, gg = kernels.hinge_grad(Yv[self.hinge_vertices[self.fold_gamma[v[s]]]], check=False)
+                blk = w[s, None, None] * gb[:, :, None] * gg[:, None, :]
+                scatter(kinds[2], blk.reshape(len(blk), -1), sums, s.start)
+        data = sums[self._full_from_upper]
+        del sums
         H = sps.csr_matrix((data, self._indices, self._indptr), shape=(self.n_free, self.n_free))
-        E_bend = float(np.sum(E) - np.sum(Es))
-        return (float(np.sum(Es)), E_bend, E_fold), grad, H, scale
+        return (E_str, E_total - E_str, E_fold), grad, H, scale
+
+
+def _chunks(n):
+    return [slice(k, min(k + CHUNK, n)) for k in range(0, n, CHUNK)]
+
+
+def _part(w, s):
+    return w[s] if np.ndim(w) else w
+
+
+def _accumulate(slots, values, out):
+    """out += the sums of ``values`` (n_el, k) by dof ``slots`` (n_el, k) (see :func:`scatter_add`)."""
+    if not _COMPILED_SCATTER:
+        _COMPILED_SCATTER.append(kernels.jit(_scatter_loop))
+    if _COMPILED_SCATTER[0] is None:
+        out += np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), len(out))
+    else:
+        _COMPILED_SCATTER[0](slots, values, out)
 
 
 __all__ = ["CONVENTIONS", "System", "scatter_add"]

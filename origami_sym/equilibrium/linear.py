@@ -118,6 +118,120 @@ def dof_permutation(shape, clamped):
     return fmap[(3 * vertices[:, None] + np.arange(3)).ravel()]
 
 
+# -- the factor's size before factorizing ----------------------------------------------------------
+def _count_loop(indptr, indices, parent, ancestor, flag, counts):
+    """Elimination tree (Liu, path compression) and column counts by row subtrees of a symmetric
+    pattern given by its strictly lower rows (row i lists k < i): counts[j] = entries below the
+    diagonal in column j of the Cholesky factor."""
+    n = len(indptr) - 1
+    for i in range(n):
+        parent[i] = -1
+        ancestor[i] = -1
+        for t in range(indptr[i], indptr[i + 1]):
+            r = indices[t]
+            while ancestor[r] != -1 and ancestor[r] != i:
+                nxt = ancestor[r]
+                ancestor[r] = i
+                r = nxt
+            if ancestor[r] == -1:
+                ancestor[r] = i
+                parent[r] = i
+    for i in range(n):
+        flag[i] = i
+        for t in range(indptr[i], indptr[i + 1]):
+            j = indices[t]
+            while flag[j] != i:
+                counts[j] += 1
+                flag[j] = i
+                j = parent[j]
+
+
+_COMPILED_COUNT = []
+
+
+def factor_size(block_row, block_col, order):
+    """(entries, work) of the Cholesky factor of the 3 x 3-block matrix with upper blocks
+    (block_row[k], block_col[k]) over free vertices eliminated in ``order`` (free-vertex ranks, 3 dofs
+    of a vertex consecutive, as :func:`dof_permutation`): the exact symbolic counts of the simplicial
+    factor (supernodal storage adds its padding), work = sum_j c_j^2 over dof columns. None without
+    numba (the count walks every entry of the vertex-level factor)."""
+    from origami_sym.barhinge import kernels
+
+    if not _COMPILED_COUNT:
+        _COMPILED_COUNT.append(kernels.jit(_count_loop))
+    if _COMPILED_COUNT[0] is None:
+        return None
+    n = len(order)
+    label = np.empty(n, dtype=np.int64)
+    label[order] = np.arange(n)
+    a, b = label[block_row], label[block_col]
+    off = a != b
+    hi, lo = np.maximum(a, b)[off], np.minimum(a, b)[off]
+    sort = np.argsort(hi, kind="stable")
+    indices = lo[sort]
+    indptr = np.searchsorted(hi[sort], np.arange(n + 1))
+    counts = np.zeros(n, dtype=np.int64)
+    _COMPILED_COUNT[0](indptr, indices, np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64), counts)
+    # a vertex column with s entries below its diagonal block gives dof columns of 3 s + 3, 3 s + 2, 3 s + 1
+    entries = int(9 * counts.sum() + 6 * n)
+    c = 3.0 * counts
+    work = float(np.sum((c + 3) ** 2 + (c + 2) ** 2 + (c + 1) ** 2))
+    return entries, work
+
+
+#: bytes per factor entry (float64 values, CHOLMOD's supernodal padding and row indices: 1.03 - 1.07 x
+#: the simplicial count at 2^-5 .. 2^-6), and entries relative to the nested dissection's count:
+#: AMD measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
+FACTOR_BYTES = 8.6
+FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "superlu-nd": 2.0, "superlu": 4.0}
+#: bytes per stored Hessian entry alive next to the factor: the CSR values, the assembly's column
+#: indices and gather map (int32), the new Hessian during the next assembly, CHOLMOD's upper copy
+#: (int64 indices and values) and its value vectors
+HESSIAN_BYTES = 44
+
+
+def available_memory():
+    """Bytes the machine can still give this process (MemAvailable of /proc/meminfo), or None."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        return None
+    return None
+
+
+def memory_estimate(system, solver):
+    """(bytes, factor entries) a Newton solve of ``system`` with ``solver`` needs beyond what is
+    already allocated: the factor (exact symbolic count of the nested-dissection order, scaled by
+    FILL_RELATIVE_TO_ND for the other orders) and the Hessian copies next to it; None without numba."""
+    rows, cols = system.block_pattern()
+    rank = -np.ones(system.n_vertices, dtype=np.int64)
+    free_vertices = np.flatnonzero(~system.clamped)
+    rank[free_vertices] = np.arange(free_vertices.size)
+    size = factor_size(rows, cols, rank[nested_dissection(system.pattern.shape, system.clamped)])
+    if size is None:
+        return None
+    entries = size[0] * FILL_RELATIVE_TO_ND[solver]
+    return FACTOR_BYTES * entries + HESSIAN_BYTES * system.nnz, entries
+
+
+def check_memory(system, solver, available=None):
+    """Refuse, before any factorization, a solve whose estimated memory exceeds what is available
+    (one line with the estimate); returns the estimate (bytes, factor entries) or None (no numba,
+    or no /proc/meminfo: not checked)."""
+    available = available_memory() if available is None else available
+    estimate = memory_estimate(system, solver)
+    if estimate is None or available is None:
+        return estimate
+    need, entries = estimate
+    if need > available:
+        raise BarHingeError(f"{system.n_free} free dofs with solver {solver!r}: the factor (~{entries / 1e9:.2f}G entries) "
+                            f"and Hessian need ~{need / 2**30:.1f} GiB, {available / 2**30:.1f} GiB available")
+    return estimate
+
+
 # -- factorizations -----------------------------------------------------------------------------
 class Factorization:
     """Factor H + mu I for one sparsity pattern, many values; ``solve(H, mu, b)`` returns
@@ -127,7 +241,7 @@ class Factorization:
     def __init__(self, solver, perm=None):
         check_solver(solver)
         self.solver, self.perm = solver, perm if solver in NEEDS_ORDERING else None
-        self._symbolic = None
+        self._symbolic = self._A = None
         if solver in NEEDS_ORDERING and perm is None:
             raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
         if self.perm is not None:
@@ -158,29 +272,38 @@ class Factorization:
         except RuntimeError as exc:
             raise ArithmeticError(str(exc)) from exc
 
+    def release(self):
+        """Drop the numeric factor (and CHOLMOD's symbolic analysis, which holds it) so that its
+        memory is free while the next Hessian is assembled; the next solve analyses again."""
+        self._symbolic = None
+
     def _cholmod(self, H, mu, b):
         from cvxopt import cholmod, matrix, spmatrix
 
         H = H.tocsr()
         n = H.shape[0]
-        if self._symbolic is None or not (np.array_equal(H.indptr, self._indptr) and np.array_equal(H.indices, self._indices)):
+        if getattr(self, "_A", None) is None or not (np.array_equal(H.indptr, self._indptr)
+                                                     and np.array_equal(H.indices, self._indices)):
             # the upper triangle, in CSC order (H is symmetric: the CSR row i read as column i)
-            row_of = np.repeat(np.arange(n), np.diff(H.indptr))
-            keep = H.indices <= row_of
-            self._indptr, self._indices = H.indptr.copy(), H.indices.copy()
-            self._keep = np.flatnonzero(keep)
-            I, J = H.indices[keep].astype(np.int64), row_of[keep]
+            row_of = np.repeat(np.arange(n, dtype=H.indices.dtype), np.diff(H.indptr))
+            keep = np.flatnonzero(H.indices <= row_of)
+            self._indptr, self._indices = H.indptr, H.indices  # the assembly's arrays, not copies
+            self._keep = keep.astype(np.int32) if keep.size < 2**31 else keep
+            I, J = H.indices[keep].astype(np.int64), row_of[keep].astype(np.int64)
+            del keep, row_of
             self._diagonal = np.flatnonzero(I == J)
             if self._diagonal.size != n:
                 raise BarHingeError("the Hessian pattern lacks diagonal entries (a free dof in no element?)")
             self._A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
             if not (np.array_equal(np.array(self._A.I).ravel(), I) and np.array_equal(np.array(self._A.J).ravel(), J)):
                 raise BarHingeError("the Hessian's CSR indices are not sorted (expected the assembly's canonical CSR)")
+            del I, J
             self._symbolic = None
         values = H.data[self._keep]
         values[self._diagonal] += mu
         A = self._A
         A.V = matrix(values)  # same pattern, column-major order: new values without a rebuild
+        del values
         saved = dict(cholmod.options)
         # supernodal LL^T; nmethods 1: exactly the given order, 0: CHOLMOD's default (AMD; no METIS in cvxopt)
         cholmod.options.update(supernodal=2, nmethods=0 if self.perm is None else 1)
@@ -198,4 +321,5 @@ class Factorization:
 
 
 __all__ = ["NEEDS_ORDERING", "SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
-           "nested_dissection"]
+           "factor_size", "memory_estimate", "check_memory",
+           "available_memory", "nested_dissection"]

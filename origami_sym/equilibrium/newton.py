@@ -24,6 +24,10 @@ the free dofs; the clamped dofs keep their values.
   the Hessian is assembled only when the gradient test fails: the Hessian at the converged point
   is never used. The round-off floor of that test is the previous iterate's (the scale is a sum
   of element gradient magnitudes, continuous in y; it moves by the step's relative size).
+* Memory: before the first factorization :func:`~.linear.check_memory` refuses (one line with
+  the estimate) a solve whose factor and Hessian copies would not fit in the available memory;
+  when that estimate exceeds a quarter of it, the factor is dropped after each direction so the
+  next Hessian assembly does not run next to it (one symbolic analysis per iteration instead of one per solve).
 * Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
   decide; the full step is then accepted if it lowers |g| and raises Pi by at most that
   round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops.
@@ -36,7 +40,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from origami_sym.equilibrium.linear import NEEDS_ORDERING, SOLVERS, Factorization, check_solver, default_solver, dof_permutation
+from origami_sym.equilibrium.linear import (
+    NEEDS_ORDERING,
+    SOLVERS,
+    Factorization,
+    available_memory,
+    check_memory,
+    check_solver,
+    default_solver,
+    dof_permutation,
+)
 from origami_sym.errors import BarHingeError
 
 EPS = np.finfo(float).eps
@@ -117,6 +130,11 @@ def newton(system, y0, forces=None, options=None, callback=None):
     free = system.free
     perm = dof_permutation(system.pattern.shape, system.clamped) if opt.solver in NEEDS_ORDERING else None
     factorization = Factorization(opt.solver, perm)
+    # refuse before factorizing what cannot fit; keep the factor between iterations only when
+    # it is small next to the free memory (else it is dropped while the next Hessian is assembled)
+    available = available_memory()
+    estimate = check_memory(system, opt.solver, available) if system.n_free else None
+    release = estimate is not None and available is not None and estimate[0] > available / 4
     pi, E = prob.potential(y)
     if not np.isfinite(pi):
         system.energy(y.reshape(system.x.shape))  # raises the kernel's message
@@ -149,6 +167,8 @@ def newton(system, y0, forces=None, options=None, callback=None):
             break
         clock = time.perf_counter()
         dx, mu = _direction(H, g, mu / 10, factorization)
+        if release:
+            factorization.release()
         timings["linear"] += time.perf_counter() - clock
         slope = float(g @ dx)
         t, accepted = 1.0, False

@@ -184,10 +184,12 @@ def factor_size(block_row, block_col, order):
 #: AMD measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
 FACTOR_BYTES = 8.6
 FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "superlu-nd": 2.0, "superlu": 4.0}
-#: bytes per stored Hessian entry alive next to the factor: the CSR values, the assembly's column
-#: indices and gather map (int32), the new Hessian during the next assembly, CHOLMOD's upper copy
-#: (int64 indices and values) and its value vectors
-HESSIAN_BYTES = 44
+#: bytes per stored Hessian entry (full CSR) alive next to the factor: the CSR values (8), the
+#: assembly's column indices and gather map (int32, 8), CHOLMOD's upper copy with int64 indices
+#: (16 per upper entry, 8) and the index of the upper entries (int32, 2), the value vectors of a
+#: factorization (4), margin (2); with the factor dropped between iterations no second Hessian is
+#: alive next to it. Checked at 2^-6: estimate + the setup's ~1 GB = 5.4 GB, measured peak 5.5 GB
+HESSIAN_BYTES = 32
 
 
 def available_memory():

@@ -188,7 +188,7 @@ FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "super
 #: assembly's column indices and gather map (int32, 8), CHOLMOD's upper copy with int64 indices
 #: (16 per upper entry, 8) and the index of the upper entries (int32, 2), the value vectors of a
 #: factorization (4), margin (2); with the factor dropped between iterations no second Hessian is
-#: alive next to it. Checked at 2^-6: estimate + the setup's ~1 GB = 5.4 GB, measured peak 5.5 GB
+#: alive next to it. Checked at 2^-6 (Miura bend): 4.2 GB + the setup's ~1 GB against a measured peak of 5.5 GB
 HESSIAN_BYTES = 32
 
 

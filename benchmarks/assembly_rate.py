@@ -100,6 +100,7 @@ def _stages(design_text, level, repeat):
 
     from origami_sym.barhinge import kernels
     from origami_sym.equilibrium.assembly import scatter_add
+    from origami_sym.equilibrium.blocks import scatter
 
     system, y = _system(design_text, level)
     Yh = y.reshape(-1, 3)[system.hinge_vertices]
@@ -112,7 +113,14 @@ def _stages(design_text, level, repeat):
         state["h"] = kernels.hinge(Yh, check=False, c1=1.0, c2=0.5)
 
     kernel_stage()
-    n, n_slots = 3 * system.n_vertices, system._n_upper + 1
+    kinds = system._pattern()
+    n = 3 * system.n_vertices
+
+    def hessian_scatter():
+        sums = np.zeros(system._n_sums)
+        scatter(kinds[0], state["p"][3], sums)
+        scatter(kinds[1], state["h"][2], sums)
+
     stages = {
         "input checks (panel_corners_check, hinge_check)": lambda: (kernels.panel_corners_check(system._panel_args(y)),
                                                                      kernels.hinge_check(Yh)),
@@ -120,9 +128,8 @@ def _stages(design_text, level, repeat):
         "gradient and scale scatter": lambda: (scatter_add(pd, state["p"][2], n), scatter_add(hd, state["h"][1], n),
                                                scatter_add(pd, np.abs(state["p"][2]), n),
                                                scatter_add(hd, np.abs(state["h"][1]), n)),
-        "Hessian scatter (upper slots)": lambda: (scatter_add(system._slots[0], state["p"][3], n_slots),
-                                                  scatter_add(system._slots[1], state["h"][2], n_slots)),
-        "full CSR gather": lambda: np.zeros(n_slots)[system._full_from_upper],
+        "Hessian scatter (3 x 3 vertex-pair blocks)": hessian_scatter,
+        "full CSR gather": lambda: np.zeros(system._n_sums)[system._full_from_upper],
         "System.derivatives (all)": lambda: system.derivatives(y),
     }
     out = {}

@@ -109,3 +109,45 @@ def small_miura_system(paper_miura):
     x = pattern.reference()
     y = x + 0.01 * np.random.default_rng(5).normal(size=x.shape)
     return System(pattern, BarHingeModel(), clamped=bc.strip(pattern, 1)), y
+
+
+def test_factor_size_is_the_cholesky_factor_of_the_pattern(small_miura_system):
+    """factor_size on the block pattern and the nested-dissection order = the nonzeros of a dense
+    Cholesky factor (NumPy) of a random positive definite matrix with the Hessian's pattern in the
+    same order, and work = sum of the squared column counts."""
+    from origami_sym.equilibrium.linear import dof_permutation, factor_size, nested_dissection
+
+    system, y = small_miura_system
+    _, _, H, _ = system.derivatives(y)
+    rows, cols = system.block_pattern()
+    rank = -np.ones(system.n_vertices, dtype=np.int64)
+    rank[np.flatnonzero(~system.clamped)] = np.arange(int((~system.clamped).sum()))
+    entries, work = factor_size(rows, cols, rank[nested_dissection(system.pattern.shape, system.clamped)])
+    A = H.copy()
+    A.data = np.random.default_rng(7).uniform(0.5, 1.0, A.nnz)
+    A = (A + A.T).toarray()
+    A += np.diag(np.abs(A).sum(axis=1) + 1.0)  # diagonally dominant: positive definite, same pattern
+    p = dof_permutation(system.pattern.shape, system.clamped)
+    L = np.linalg.cholesky(A[np.ix_(p, p)])
+    counts = (np.abs(np.tril(L)) > 0).sum(axis=0)
+    assert entries == counts.sum()
+    assert work == float(np.sum(counts.astype(float) ** 2))
+
+
+def test_a_solve_that_cannot_fit_is_refused_before_factorizing(small_miura_system, monkeypatch):
+    """With 1 kB "available", check_memory and newton raise one line naming the estimate."""
+    from origami_sym.equilibrium import newton as newton_module
+    from origami_sym.equilibrium.linear import check_memory
+    from origami_sym.errors import BarHingeError
+
+    system, y = small_miura_system
+    with pytest.raises(BarHingeError, match=r"GiB.*available"):
+        check_memory(system, "cholmod-nd", available=1000)
+    need, entries = check_memory(system, "cholmod-nd", available=10**12)
+    assert need > 8 * entries > 0
+    monkeypatch.setattr(newton_module, "available_memory", lambda: 1000)
+    calls = []
+    monkeypatch.setattr(newton_module.Factorization, "solve", lambda *a: calls.append(a))
+    with pytest.raises(BarHingeError, match="free dofs with solver") as info:
+        newton_module.newton(system, y, options=newton_module.NewtonOptions(solver="superlu-nd"))
+    assert "\n" not in str(info.value) and not calls

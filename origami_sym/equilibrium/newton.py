@@ -29,8 +29,10 @@ the free dofs; the clamped dofs keep their values.
   when that estimate exceeds a quarter of it, the factor is dropped after each direction so the
   next Hessian assembly does not run next to it (one symbolic analysis per iteration instead of one per solve).
 * Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
-  decide; the full step is then accepted if it lowers |g| and raises Pi by at most that
-  round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops.
+  decide; the full step is then accepted if it at least halves |g| and raises Pi by at most that
+  round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops (at 2^-7
+  the gradient's own round-off, from strains of bars of length l between coordinates of size 1,
+  reached ~1.4e-10 g_ref and steps lowered |g| by 0.1 % each: halving tells progress from noise).
 """
 
 from __future__ import annotations
@@ -180,7 +182,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
             pi_t, E_t = prob.potential(trial)
             if np.isfinite(pi_t) and pi_t <= pi + ROUNDOFF * abs(pi):
                 g_t = system.gradient(trial.reshape(system.x.shape))[1][free] - (0.0 if prob.f is None else prob.f[free])
-                if np.linalg.norm(g_t) < gn:
+                if np.linalg.norm(g_t) < 0.5 * gn:  # progress, not round-off noise of the gradient
                     history[-1]["step"] = 1.0
                     history[-1]["roundoff_step"] = True
                     y, pi, E, full_step = trial, pi_t, E_t, False  # its gradient is known: no cheap test

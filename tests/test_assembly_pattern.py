@@ -151,3 +151,21 @@ def test_a_solve_that_cannot_fit_is_refused_before_factorizing(small_miura_syste
     with pytest.raises(BarHingeError, match="free dofs with solver") as info:
         newton_module.newton(system, y, options=newton_module.NewtonOptions(solver="superlu-nd"))
     assert "\n" not in str(info.value) and not calls
+
+
+def test_newton_dropping_factor_and_csr_reaches_the_same_state(small_miura_system, monkeypatch):
+    """When the estimate exceeds a quarter of the available memory Newton drops the factor and the
+    CSR arrays between iterations (release path): the same iterates as with everything kept."""
+    from origami_sym.equilibrium import newton as newton_module
+    from origami_sym.equilibrium.linear import memory_estimate
+
+    system, y = small_miura_system
+    options = newton_module.NewtonOptions(solver="cholmod-nd")
+    y_kept, rep_kept = newton_module.newton(system, y, options=options)
+    need = memory_estimate(system, "cholmod-nd")[0]
+    monkeypatch.setattr(newton_module, "available_memory", lambda: int(2 * need))
+    released = []
+    monkeypatch.setattr(system, "release_csr", lambda f=system.release_csr: (released.append(1), f()))
+    y_rel, rep_rel = newton_module.newton(system, y, options=options)
+    assert released and rep_rel.converged and rep_rel.iterations == rep_kept.iterations
+    assert np.max(np.abs(y_rel - y_kept)) <= 1e-12 * np.max(np.abs(y_kept))

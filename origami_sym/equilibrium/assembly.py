@@ -135,7 +135,7 @@ class System:
         self.n_free = len(self.free)
         cross = (self.fold_beta >= 0) & (self.fold_gamma >= 0)
         self._cross = np.flatnonzero(cross) if self.Hf[0, 1] != 0 else np.zeros(0, dtype=np.int64)
-        self._gdofs = (_dofs(self.panel_vertices), _dofs(self.hinge_vertices))
+        self._gdofs = (_dofs(self.panel_vertices).astype(np.int32), _dofs(self.hinge_vertices).astype(np.int32))
         self._kinds = None
 
     def _pattern(self):
@@ -148,9 +148,17 @@ class System:
             blocks = BlockPattern(self.n_vertices, self.clamped, kinds)
             self._blocks = (blocks.block_row.astype(np.int32), blocks.block_col.astype(np.int32))
             self._n_sums = 9 * blocks.n_blocks
-            self._indptr, self._indices, self._full_from_upper = blocks.csr_structure()
+            self._block_pattern, self._csr = blocks, None
             self._kinds = kinds
+        if self._csr is None:
+            self._csr = self._block_pattern.csr_structure()
+            self._indptr, self._indices, self._full_from_upper = self._csr
         return self._kinds
+
+    def release_csr(self):
+        """Drop the full CSR's index arrays and gather map (8 bytes per entry) until the next
+        assembly rebuilds them: for Newton while a large factor is alive."""
+        self._csr = self._indptr = self._indices = self._full_from_upper = None
 
     def block_pattern(self):
         """(rows, cols): the upper 3 x 3 blocks (row <= col) of the Hessian over free-vertex ranks."""
@@ -161,7 +169,7 @@ class System:
     def nnz(self):
         """Stored entries of the full CSR Hessian over the free dofs."""
         self._pattern()
-        return len(self._indices)
+        return int(self._indptr[-1])
 
     # -- evaluation ----------------------------------------------------------------------------
     def _panel_args(self, y):

@@ -184,12 +184,11 @@ def factor_size(block_row, block_col, order):
 #: AMD measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
 FACTOR_BYTES = 8.6
 FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "superlu-nd": 2.0, "superlu": 4.0}
-#: bytes per stored Hessian entry (full CSR) alive next to the factor: the CSR values (8), the
-#: assembly's column indices and gather map (int32, 8), CHOLMOD's upper copy with int64 indices
-#: (16 per upper entry, 8) and the index of the upper entries (int32, 2), the value vectors of a
-#: factorization (4), margin (2); with the factor dropped between iterations no second Hessian is
-#: alive next to it. Checked at 2^-6 (Miura bend): 4.2 GB + the setup's ~1 GB against a measured peak of 5.5 GB
-HESSIAN_BYTES = 32
+#: bytes per stored Hessian entry (full CSR) alive next to the factor when memory is tight (Newton
+#: then drops the CSR values and the assembly's index arrays before factorizing): CHOLMOD's upper
+#: copy in cvxopt (int64 indices and values, 16 per upper entry: 8), CHOLMOD's permuted transpose
+#: of it inside the factorization (8), the index of the upper entries (int32, 2), margin (2)
+HESSIAN_BYTES = 20
 
 
 def available_memory():
@@ -238,21 +237,31 @@ def check_memory(system, solver, available=None):
 class Factorization:
     """Factor H + mu I for one sparsity pattern, many values; ``solve(H, mu, b)`` returns
     (H + mu I)^-1 b or raises ArithmeticError when the factorization fails (singular, or not
-    positive definite for CHOLMOD)."""
+    positive definite for CHOLMOD). ``load(H)`` then ``solve(None, mu, b)`` does the same with H
+    taken once: CHOLMOD copies its upper triangle, so the caller can drop H before factorizing."""
 
     def __init__(self, solver, perm=None):
         check_solver(solver)
         self.solver, self.perm = solver, perm if solver in NEEDS_ORDERING else None
-        self._symbolic = self._A = None
+        self._symbolic = self._A = self._H = None
         if solver in NEEDS_ORDERING and perm is None:
             raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
         if self.perm is not None:
             self._inverse = np.empty_like(perm)
             self._inverse[perm] = np.arange(perm.size)
 
-    def solve(self, H, mu, b):
+    def load(self, H):
         if self.solver in ("cholmod", "cholmod-nd"):
-            return self._cholmod(H, mu, b)
+            self._cholmod_load(H)
+        else:
+            self._H = H
+
+    def solve(self, H, mu, b):
+        if H is not None:
+            self.load(H)
+        if self.solver in ("cholmod", "cholmod-nd"):
+            return self._cholmod(mu, b)
+        H = self._H
         A = H + mu * sps.identity(H.shape[0], format="csr") if mu else H
         if self.solver == "superlu-nd":
             p = self.perm
@@ -279,33 +288,57 @@ class Factorization:
         memory is free while the next Hessian is assembled; the next solve analyses again."""
         self._symbolic = None
 
-    def _cholmod(self, H, mu, b):
-        from cvxopt import cholmod, matrix, spmatrix
+    @staticmethod
+    def _fingerprint(H):
+        """The pattern's identity without keeping its index arrays alive: row pointers and a sample
+        of column indices (the assembly's pattern changes only with the clamp set, which changes
+        the dimension or the row pointers)."""
+        return H.shape, H.indptr.copy(), H.indices[:: max(1, H.nnz // 4096)].copy(), int(np.sum(H.indices, dtype=np.int64))
+
+    def _same_pattern(self, H):
+        if self._A is None:
+            return False
+        shape, indptr, sample, total = self._pattern
+        return (H.shape == shape and np.array_equal(H.indptr, indptr)
+                and np.array_equal(H.indices[:: max(1, H.nnz // 4096)], sample)
+                and int(np.sum(H.indices, dtype=np.int64)) == total)
+
+    def _cholmod_load(self, H):
+        from cvxopt import matrix, spmatrix
 
         H = H.tocsr()
         n = H.shape[0]
-        if getattr(self, "_A", None) is None or not (np.array_equal(H.indptr, self._indptr)
-                                                     and np.array_equal(H.indices, self._indices)):
+        if not self._same_pattern(H):
+            self._A = None
             # the upper triangle, in CSC order (H is symmetric: the CSR row i read as column i)
             row_of = np.repeat(np.arange(n, dtype=H.indices.dtype), np.diff(H.indptr))
             keep = np.flatnonzero(H.indices <= row_of)
-            self._indptr, self._indices = H.indptr, H.indices  # the assembly's arrays, not copies
             self._keep = keep.astype(np.int32) if keep.size < 2**31 else keep
             I, J = H.indices[keep].astype(np.int64), row_of[keep].astype(np.int64)
             del keep, row_of
             self._diagonal = np.flatnonzero(I == J)
             if self._diagonal.size != n:
                 raise BarHingeError("the Hessian pattern lacks diagonal entries (a free dof in no element?)")
-            self._A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
-            if not (np.array_equal(np.array(self._A.I).ravel(), I) and np.array_equal(np.array(self._A.J).ravel(), J)):
+            A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
+            if not (np.array_equal(np.array(A.I).ravel(), I) and np.array_equal(np.array(A.J).ravel(), J)):
                 raise BarHingeError("the Hessian's CSR indices are not sorted (expected the assembly's canonical CSR)")
             del I, J
-            self._symbolic = None
-        values = H.data[self._keep]
-        values[self._diagonal] += mu
+            self._A, self._pattern, self._symbolic = A, self._fingerprint(H), None
+        else:
+            # same pattern, column-major order: new values without a rebuild
+            self._A.V = matrix(H.data[self._keep])
+        self._mu = 0.0
+
+    def _cholmod(self, mu, b):
+        from cvxopt import cholmod, matrix
+
         A = self._A
-        A.V = matrix(values)  # same pattern, column-major order: new values without a rebuild
-        del values
+        if mu != self._mu:  # shift the diagonal (rare: indefinite Hessians)
+            values = np.array(A.V).ravel()
+            values[self._diagonal] += mu - self._mu
+            A.V = matrix(values)
+            del values
+            self._mu = mu
         saved = dict(cholmod.options)
         # supernodal LL^T; nmethods 1: exactly the given order, 0: CHOLMOD's default (AMD; no METIS in cvxopt)
         cholmod.options.update(supernodal=2, nmethods=0 if self.perm is None else 1)

@@ -26,8 +26,10 @@ the free dofs; the clamped dofs keep their values.
   of element gradient magnitudes, continuous in y; it moves by the step's relative size).
 * Memory: before the first factorization :func:`~.linear.check_memory` refuses (one line with
   the estimate) a solve whose factor and Hessian copies would not fit in the available memory;
-  when that estimate exceeds a quarter of it, the factor is dropped after each direction so the
-  next Hessian assembly does not run next to it (one symbolic analysis per iteration instead of one per solve).
+  the CSR Hessian is dropped once the solver holds its copy; when that estimate exceeds a quarter
+  of the available memory, the factor is dropped after each direction so the next Hessian
+  assembly does not run next to it (one symbolic analysis per iteration instead of one per solve),
+  and the assembly's CSR index arrays are rebuilt at each assembly instead of kept.
 * Round-off regime: when the predicted decrease -g.dx is below 1e3 eps |Pi|, Armijo cannot
   decide; the full step is then accepted if it at least halves |g| and raises Pi by at most that
   round-off (recorded as ``roundoff_step`` in the history), otherwise the solve stops (at 2^-7
@@ -104,13 +106,12 @@ class _Problem:
         return sum(E) - work, E
 
 
-def _direction(H, g, mu_start, factorization):
-    diag = np.abs(H.diagonal())
-    dscale = float(np.mean(diag)) if diag.size else 1.0
+def _direction(dscale, g, mu_start, factorization):
+    """Newton direction from the Hessian loaded into ``factorization``; dscale = mean |diag H|."""
     mu = mu_start
     for _ in range(40):
         try:
-            dx = -factorization.solve(H, mu, g)
+            dx = -factorization.solve(None, mu, g)
             gd = float(g @ dx)
             if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
                 return dx, mu
@@ -154,6 +155,11 @@ def newton(system, y0, forces=None, options=None, callback=None):
             clock = time.perf_counter()
             E, g_full, H, scale = system.derivatives(y.reshape(system.x.shape))
             timings["derivatives"] += time.perf_counter() - clock
+            dscale = float(np.mean(np.abs(H.diagonal()))) if H.shape[0] else 1.0
+            factorization.load(H)
+            del H  # CHOLMOD holds its own copy: the CSR values are not alive next to the factor
+            if release:
+                system.release_csr()
             g = g_full[free] - f_free
             gn = float(np.linalg.norm(g))
             floor = 64 * EPS * float(np.linalg.norm(scale[free] + (0 if prob.f is None else np.abs(prob.f[free]))))
@@ -168,7 +174,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
         if it == opt.max_iter:
             break
         clock = time.perf_counter()
-        dx, mu = _direction(H, g, mu / 10, factorization)
+        dx, mu = _direction(dscale, g, mu / 10, factorization)
         if release:
             factorization.release()
         timings["linear"] += time.perf_counter() - clock

@@ -179,16 +179,18 @@ def factor_size(block_row, block_col, order):
     return entries, work
 
 
-#: bytes per factor entry (float64 values, CHOLMOD's supernodal padding and row indices: 1.03 - 1.07 x
-#: the simplicial count at 2^-5 .. 2^-6), and entries relative to the nested dissection's count:
-#: AMD measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
-FACTOR_BYTES = 8.6
+#: bytes per entry of the simplicial factor count (:func:`factor_size`) that CHOLMOD's supernodal
+#: factor occupies: measured at 2^-7 (Miura, nested dissection): 15815 MiB of factor storage for
+#: 1.649e9 entries = 10.1 B (float64 values, the full dense diagonal block of every supernode and
+#: the relaxed amalgamation's zeros); entries relative to the nested dissection's count: AMD
+#: measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
+FACTOR_BYTES = 10.1
 FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "superlu-nd": 2.0, "superlu": 4.0}
-#: bytes per stored Hessian entry (full CSR) alive next to the factor when memory is tight (Newton
-#: then drops the CSR values and the assembly's index arrays before factorizing): CHOLMOD's upper
-#: copy in cvxopt (int64 indices and values, 16 per upper entry: 8), CHOLMOD's permuted transpose
-#: of it inside the factorization (8), the index of the upper entries (int32, 2), margin (2)
-HESSIAN_BYTES = 20
+#: bytes per stored Hessian entry (full CSR) that the factorization adds next to the factor (Newton
+#: drops the CSR values, and when memory is tight the assembly's index arrays, before factorizing;
+#: what stays is cvxopt's upper copy, int64 indices and values, and CHOLMOD's working copies):
+#: calibrated on the same 2^-7 run, peak RSS 20733 MiB against ~3.4 GiB when Newton started
+HESSIAN_BYTES = 10
 
 
 def available_memory():

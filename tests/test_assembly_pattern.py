@@ -155,17 +155,26 @@ def test_a_solve_that_cannot_fit_is_refused_before_factorizing(small_miura_syste
 
 def test_newton_dropping_factor_and_csr_reaches_the_same_state(small_miura_system, monkeypatch):
     """When the estimate exceeds a quarter of the available memory Newton drops the factor and the
-    CSR arrays between iterations (release path): the same iterates as with everything kept."""
+    CSR arrays before each assembly and takes chord steps with the last factor while they contract
+    |g| tenfold: it converges to the state Newton reaches with everything kept (both at |g| <= 1e-10
+    g_ref, so the states agree to ~1e-10 relative), with fewer Hessian assemblies."""
     from origami_sym.equilibrium import newton as newton_module
     from origami_sym.equilibrium.linear import memory_estimate
 
     system, y = small_miura_system
     options = newton_module.NewtonOptions(solver="cholmod-nd")
+    assemblies = []
+    derivatives = system.derivatives
+    monkeypatch.setattr(system, "derivatives", lambda y: (assemblies.append(1), derivatives(y))[1])
     y_kept, rep_kept = newton_module.newton(system, y, options=options)
+    kept_assemblies = len(assemblies)
     need = memory_estimate(system, "cholmod-nd")[0]
     monkeypatch.setattr(newton_module, "available_memory", lambda: int(2 * need))
     released = []
     monkeypatch.setattr(system, "release_csr", lambda f=system.release_csr: (released.append(1), f()))
     y_rel, rep_rel = newton_module.newton(system, y, options=options)
-    assert released and rep_rel.converged and rep_rel.iterations == rep_kept.iterations
-    assert np.max(np.abs(y_rel - y_kept)) <= 1e-12 * np.max(np.abs(y_kept))
+    assert released and rep_kept.converged and rep_rel.converged
+    assert any(h.get("chord") for h in rep_rel.history)
+    assert len(assemblies) - kept_assemblies < kept_assemblies
+    assert np.max(np.abs(y_rel - y_kept)) <= 1e-9 * np.max(np.abs(y_kept))
+    assert rep_rel.energies == pytest.approx(rep_kept.energies, rel=1e-12)

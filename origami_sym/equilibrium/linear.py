@@ -235,6 +235,21 @@ def check_memory(system, solver, available=None):
     return estimate
 
 
+def trim_heap():
+    """Return the C heap's free memory to the system (glibc malloc_trim) before a large factor is
+    allocated: freed NumPy buffers below glibc's mmap threshold otherwise stay in the process."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("c")
+    try:
+        libc = ctypes.CDLL(name) if name else None
+        if libc is not None and hasattr(libc, "malloc_trim"):
+            libc.malloc_trim(0)
+    except OSError:  # no glibc: nothing to trim
+        pass
+
+
 # -- factorizations -----------------------------------------------------------------------------
 class Factorization:
     """Factor H + mu I for one sparsity pattern, many values; ``solve(H, mu, b)`` returns
@@ -245,7 +260,7 @@ class Factorization:
     def __init__(self, solver, perm=None):
         check_solver(solver)
         self.solver, self.perm = solver, perm if solver in NEEDS_ORDERING else None
-        self._symbolic = self._A = self._H = None
+        self._symbolic = self._A = self._H = self._factored_mu = None
         if solver in NEEDS_ORDERING and perm is None:
             raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
         if self.perm is not None:
@@ -288,7 +303,12 @@ class Factorization:
     def release(self):
         """Drop the numeric factor (and CHOLMOD's symbolic analysis, which holds it) so that its
         memory is free while the next Hessian is assembled; the next solve analyses again."""
-        self._symbolic = None
+        self._symbolic = self._factored_mu = None
+
+    def factored(self):
+        """True when a CHOLMOD factor of the loaded values is alive: ``solve(None, mu, b)`` with the
+        same shift then only solves (what Newton's chord steps use)."""
+        return self._factored_mu is not None
 
     @staticmethod
     def _fingerprint(H):
@@ -329,7 +349,7 @@ class Factorization:
         else:
             # same pattern, column-major order: new values without a rebuild
             self._A.V = matrix(H.data[self._keep])
-        self._mu = 0.0
+        self._mu, self._factored_mu = 0.0, None
 
     def _cholmod(self, mu, b):
         from cvxopt import cholmod, matrix
@@ -346,9 +366,13 @@ class Factorization:
         cholmod.options.update(supernodal=2, nmethods=0 if self.perm is None else 1)
         try:
             if self._symbolic is None:
+                self._factored_mu = None
                 self._symbolic = (cholmod.symbolic(A, uplo="U") if self.perm is None else
                                   cholmod.symbolic(A, p=matrix(self.perm.astype(np.int64)), uplo="U"))
-            cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
+            if self._factored_mu != mu:
+                self._factored_mu = None
+                cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
+                self._factored_mu = mu
             x = matrix(np.asarray(b, dtype=float).reshape(-1, 1))
             cholmod.solve(self._symbolic, x)
         finally:
@@ -359,4 +383,4 @@ class Factorization:
 
 __all__ = ["NEEDS_ORDERING", "SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
            "factor_size", "memory_estimate", "check_memory",
-           "available_memory", "nested_dissection"]
+           "available_memory", "nested_dissection", "trim_heap"]

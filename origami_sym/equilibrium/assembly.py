@@ -15,12 +15,13 @@ Fold boundary convention (``fold_convention``):
   row and column (beta at i = -1, gamma at j = -1 in the labels of Fig:oridom) are free hinges;
 * ``"each"``: every existing angle counts, a missing partner entering as 0.
 
-The sparsity pattern is built once. Symmetric (upper) assembly: every upper-triangle entry
-(i <= j) of every element Hessian that couples two free dofs r = dof(i), c = dof(j) is mapped to
-the slot of the unordered pair (min(r, c), max(r, c)) in the global upper triangle, so an
-assembly sums only the element upper triangles (one ``np.bincount`` per element kind over
-precomputed slots, no gather; compiled by numba when installed), and the full CSR matrix over the free dofs is one gather of the
-upper sums through a precomputed map (each off-diagonal sum lands in its two mirror slots).
+The sparsity pattern is built once per clamp set, at the first Hessian assembly, as 3 x 3 blocks
+over pairs of free vertices (:mod:`.blocks`: int32 block numbers per element vertex pair, no
+per-entry keys and no sort). Symmetric (upper) assembly: every upper-triangle entry (i <= j) of
+every element Hessian lands in the upper block of its two vertices (mirrored when their global
+order is reversed), so an assembly sums only the element upper triangles, chunk by chunk of
+elements (numba loop when installed, else np.bincount), and the full CSR matrix over the free dofs
+is one gather of the upper sums through a precomputed map.
 """
 
 from __future__ import annotations

@@ -118,25 +118,167 @@ def dof_permutation(shape, clamped):
     return fmap[(3 * vertices[:, None] + np.arange(3)).ravel()]
 
 
+# -- the factor's size before factorizing ----------------------------------------------------------
+def _count_loop(indptr, indices, parent, ancestor, flag, counts):
+    """Elimination tree (Liu, path compression) and column counts by row subtrees of a symmetric
+    pattern given by its strictly lower rows (row i lists k < i): counts[j] = entries below the
+    diagonal in column j of the Cholesky factor."""
+    n = len(indptr) - 1
+    for i in range(n):
+        parent[i] = -1
+        ancestor[i] = -1
+        for t in range(indptr[i], indptr[i + 1]):
+            r = indices[t]
+            while ancestor[r] != -1 and ancestor[r] != i:
+                nxt = ancestor[r]
+                ancestor[r] = i
+                r = nxt
+            if ancestor[r] == -1:
+                ancestor[r] = i
+                parent[r] = i
+    for i in range(n):
+        flag[i] = i
+        for t in range(indptr[i], indptr[i + 1]):
+            j = indices[t]
+            while flag[j] != i:
+                counts[j] += 1
+                flag[j] = i
+                j = parent[j]
+
+
+_COMPILED_COUNT = []
+
+
+def factor_size(block_row, block_col, order):
+    """(entries, work) of the Cholesky factor of the 3 x 3-block matrix with upper blocks
+    (block_row[k], block_col[k]) over free vertices eliminated in ``order`` (free-vertex ranks, 3 dofs
+    of a vertex consecutive, as :func:`dof_permutation`): the exact symbolic counts of the simplicial
+    factor (supernodal storage adds its padding), work = sum_j c_j^2 over dof columns. None without
+    numba (the count walks every entry of the vertex-level factor)."""
+    from origami_sym.barhinge import kernels
+
+    if not _COMPILED_COUNT:
+        _COMPILED_COUNT.append(kernels.jit(_count_loop))
+    if _COMPILED_COUNT[0] is None:
+        return None
+    n = len(order)
+    label = np.empty(n, dtype=np.int64)
+    label[order] = np.arange(n)
+    a, b = label[block_row], label[block_col]
+    off = a != b
+    hi, lo = np.maximum(a, b)[off], np.minimum(a, b)[off]
+    sort = np.argsort(hi, kind="stable")
+    indices = lo[sort]
+    indptr = np.searchsorted(hi[sort], np.arange(n + 1))
+    counts = np.zeros(n, dtype=np.int64)
+    _COMPILED_COUNT[0](indptr, indices, np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64), counts)
+    # a vertex column with s entries below its diagonal block gives dof columns of 3 s + 3, 3 s + 2, 3 s + 1
+    entries = int(9 * counts.sum() + 6 * n)
+    c = 3.0 * counts
+    work = float(np.sum((c + 3) ** 2 + (c + 2) ** 2 + (c + 1) ** 2))
+    return entries, work
+
+
+#: bytes per entry of the simplicial factor count (:func:`factor_size`) that CHOLMOD's supernodal
+#: factor occupies: measured at 2^-7 (Miura, nested dissection): 15815 MiB of factor storage for
+#: 1.649e9 entries = 10.1 B (float64 values, the full dense diagonal block of every supernode and
+#: the relaxed amalgamation's zeros); entries relative to the nested dissection's count: AMD
+#: measured 1.00 - 1.05 x (2^-5, 2^-6), LU factors store L and U (~2 x, SuperLU's MMD ~4 x)
+FACTOR_BYTES = 10.1
+FILL_RELATIVE_TO_ND = {"cholmod": 1.1, "cholmod-nd": 1.0, "pardiso": 1.1, "superlu-nd": 2.0, "superlu": 4.0}
+#: bytes per stored Hessian entry (full CSR) that the factorization adds next to the factor (Newton
+#: drops the CSR values, and when memory is tight the assembly's index arrays, before factorizing;
+#: what stays is cvxopt's upper copy, int64 indices and values, and CHOLMOD's working copies):
+#: calibrated on the same 2^-7 run, peak RSS 20733 MiB against ~3.4 GiB when Newton started
+HESSIAN_BYTES = 10
+
+
+def available_memory():
+    """Bytes the machine can still give this process (MemAvailable of /proc/meminfo), or None."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        return None
+    return None
+
+
+def memory_estimate(system, solver):
+    """(bytes, factor entries) a Newton solve of ``system`` with ``solver`` needs beyond what is
+    already allocated: the factor (exact symbolic count of the nested-dissection order, scaled by
+    FILL_RELATIVE_TO_ND for the other orders) and the Hessian copies next to it; None without numba."""
+    rows, cols = system.block_pattern()
+    rank = -np.ones(system.n_vertices, dtype=np.int64)
+    free_vertices = np.flatnonzero(~system.clamped)
+    rank[free_vertices] = np.arange(free_vertices.size)
+    size = factor_size(rows, cols, rank[nested_dissection(system.pattern.shape, system.clamped)])
+    if size is None:
+        return None
+    entries = size[0] * FILL_RELATIVE_TO_ND[solver]
+    return FACTOR_BYTES * entries + HESSIAN_BYTES * system.nnz, entries
+
+
+def check_memory(system, solver, available=None):
+    """Refuse, before any factorization, a solve whose estimated memory exceeds what is available
+    (one line with the estimate); returns the estimate (bytes, factor entries) or None (no numba,
+    or no /proc/meminfo: not checked)."""
+    available = available_memory() if available is None else available
+    estimate = memory_estimate(system, solver)
+    if estimate is None or available is None:
+        return estimate
+    need, entries = estimate
+    if need > available:
+        raise BarHingeError(f"{system.n_free} free dofs with solver {solver!r}: the factor (~{entries / 1e9:.2f}G entries) "
+                            f"and Hessian need ~{need / 2**30:.1f} GiB, {available / 2**30:.1f} GiB available")
+    return estimate
+
+
+def trim_heap():
+    """Return the C heap's free memory to the system (glibc malloc_trim) before a large factor is
+    allocated: freed NumPy buffers below glibc's mmap threshold otherwise stay in the process."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("c")
+    try:
+        libc = ctypes.CDLL(name) if name else None
+        if libc is not None and hasattr(libc, "malloc_trim"):
+            libc.malloc_trim(0)
+    except OSError:  # no glibc: nothing to trim
+        pass
+
+
 # -- factorizations -----------------------------------------------------------------------------
 class Factorization:
     """Factor H + mu I for one sparsity pattern, many values; ``solve(H, mu, b)`` returns
     (H + mu I)^-1 b or raises ArithmeticError when the factorization fails (singular, or not
-    positive definite for CHOLMOD)."""
+    positive definite for CHOLMOD). ``load(H)`` then ``solve(None, mu, b)`` does the same with H
+    taken once: CHOLMOD copies its upper triangle, so the caller can drop H before factorizing."""
 
     def __init__(self, solver, perm=None):
         check_solver(solver)
         self.solver, self.perm = solver, perm if solver in NEEDS_ORDERING else None
-        self._symbolic = None
+        self._symbolic = self._A = self._H = self._factored_mu = None
         if solver in NEEDS_ORDERING and perm is None:
             raise BarHingeError(f"solver {solver!r} needs the nested-dissection permutation")
         if self.perm is not None:
             self._inverse = np.empty_like(perm)
             self._inverse[perm] = np.arange(perm.size)
 
-    def solve(self, H, mu, b):
+    def load(self, H):
         if self.solver in ("cholmod", "cholmod-nd"):
-            return self._cholmod(H, mu, b)
+            self._cholmod_load(H)
+        else:
+            self._H = H
+
+    def solve(self, H, mu, b):
+        if H is not None:
+            self.load(H)
+        if self.solver in ("cholmod", "cholmod-nd"):
+            return self._cholmod(mu, b)
+        H = self._H
         A = H + mu * sps.identity(H.shape[0], format="csr") if mu else H
         if self.solver == "superlu-nd":
             p = self.perm
@@ -158,37 +300,79 @@ class Factorization:
         except RuntimeError as exc:
             raise ArithmeticError(str(exc)) from exc
 
-    def _cholmod(self, H, mu, b):
-        from cvxopt import cholmod, matrix, spmatrix
+    def release(self):
+        """Drop the numeric factor (and CHOLMOD's symbolic analysis, which holds it) so that its
+        memory is free while the next Hessian is assembled; the next solve analyses again."""
+        self._symbolic = self._factored_mu = None
+
+    def factored(self):
+        """True when a CHOLMOD factor of the loaded values is alive: ``solve(None, mu, b)`` with the
+        same shift then only solves (what Newton's chord steps use)."""
+        return self._factored_mu is not None
+
+    @staticmethod
+    def _fingerprint(H):
+        """The pattern's identity without keeping its index arrays alive: row pointers and a sample
+        of column indices (the assembly's pattern changes only with the clamp set, which changes
+        the dimension or the row pointers)."""
+        return H.shape, H.indptr.copy(), H.indices[:: max(1, H.nnz // 4096)].copy(), int(np.sum(H.indices, dtype=np.int64))
+
+    def _same_pattern(self, H):
+        if self._A is None:
+            return False
+        shape, indptr, sample, total = self._pattern
+        return (H.shape == shape and np.array_equal(H.indptr, indptr)
+                and np.array_equal(H.indices[:: max(1, H.nnz // 4096)], sample)
+                and int(np.sum(H.indices, dtype=np.int64)) == total)
+
+    def _cholmod_load(self, H):
+        from cvxopt import matrix, spmatrix
 
         H = H.tocsr()
         n = H.shape[0]
-        if self._symbolic is None or not (np.array_equal(H.indptr, self._indptr) and np.array_equal(H.indices, self._indices)):
+        if not self._same_pattern(H):
+            self._A = None
             # the upper triangle, in CSC order (H is symmetric: the CSR row i read as column i)
-            row_of = np.repeat(np.arange(n), np.diff(H.indptr))
-            keep = H.indices <= row_of
-            self._indptr, self._indices = H.indptr.copy(), H.indices.copy()
-            self._keep = np.flatnonzero(keep)
-            I, J = H.indices[keep].astype(np.int64), row_of[keep]
+            row_of = np.repeat(np.arange(n, dtype=H.indices.dtype), np.diff(H.indptr))
+            keep = np.flatnonzero(H.indices <= row_of)
+            self._keep = keep.astype(np.int32) if keep.size < 2**31 else keep
+            I, J = H.indices[keep].astype(np.int64), row_of[keep].astype(np.int64)
+            del keep, row_of
             self._diagonal = np.flatnonzero(I == J)
             if self._diagonal.size != n:
                 raise BarHingeError("the Hessian pattern lacks diagonal entries (a free dof in no element?)")
-            self._A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
-            if not (np.array_equal(np.array(self._A.I).ravel(), I) and np.array_equal(np.array(self._A.J).ravel(), J)):
+            A = spmatrix(matrix(H.data[self._keep]), matrix(I), matrix(J), (n, n))
+            if not (np.array_equal(np.array(A.I).ravel(), I) and np.array_equal(np.array(A.J).ravel(), J)):
                 raise BarHingeError("the Hessian's CSR indices are not sorted (expected the assembly's canonical CSR)")
-            self._symbolic = None
-        values = H.data[self._keep]
-        values[self._diagonal] += mu
+            del I, J
+            self._A, self._pattern, self._symbolic = A, self._fingerprint(H), None
+        else:
+            # same pattern, column-major order: new values without a rebuild
+            self._A.V = matrix(H.data[self._keep])
+        self._mu, self._factored_mu = 0.0, None
+
+    def _cholmod(self, mu, b):
+        from cvxopt import cholmod, matrix
+
         A = self._A
-        A.V = matrix(values)  # same pattern, column-major order: new values without a rebuild
+        if mu != self._mu:  # shift the diagonal (rare: indefinite Hessians)
+            values = np.array(A.V).ravel()
+            values[self._diagonal] += mu - self._mu
+            A.V = matrix(values)
+            del values
+            self._mu = mu
         saved = dict(cholmod.options)
         # supernodal LL^T; nmethods 1: exactly the given order, 0: CHOLMOD's default (AMD; no METIS in cvxopt)
         cholmod.options.update(supernodal=2, nmethods=0 if self.perm is None else 1)
         try:
             if self._symbolic is None:
+                self._factored_mu = None
                 self._symbolic = (cholmod.symbolic(A, uplo="U") if self.perm is None else
                                   cholmod.symbolic(A, p=matrix(self.perm.astype(np.int64)), uplo="U"))
-            cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
+            if self._factored_mu != mu:
+                self._factored_mu = None
+                cholmod.numeric(A, self._symbolic)  # ArithmeticError when not positive definite
+                self._factored_mu = mu
             x = matrix(np.asarray(b, dtype=float).reshape(-1, 1))
             cholmod.solve(self._symbolic, x)
         finally:
@@ -198,4 +382,5 @@ class Factorization:
 
 
 __all__ = ["NEEDS_ORDERING", "SOLVERS", "Factorization", "available", "check_solver", "default_solver", "dof_permutation",
-           "nested_dissection"]
+           "factor_size", "memory_estimate", "check_memory",
+           "available_memory", "nested_dissection", "trim_heap"]

@@ -27,11 +27,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
+
+from machine import describe
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OLD_COMMIT = "189e9e6"
@@ -144,22 +145,6 @@ def _stages(design_text, level, repeat):
     print(json.dumps(out))
 
 
-def _machine():
-    import numpy as np
-    import scipy
-
-    info = {"python": sys.version.split()[0], "platform": platform.platform(), "cpu_count": os.cpu_count(),
-            "numpy": np.__version__, "scipy": scipy.__version__}
-    try:
-        with open("/proc/cpuinfo") as fh:
-            info["cpu"] = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
-        with open("/proc/meminfo") as fh:
-            info["memory"] = fh.readline().split(":", 1)[1].strip()
-    except (OSError, StopIteration):
-        pass
-    return info
-
-
 def _run(tree, design, level, repeat, numba, what="_case"):
     env = dict(os.environ, PYTHONPATH=tree, OPENBLAS_NUM_THREADS="1", ORIGAMI_SYM_NUMBA="1" if numba else "0")
     code = (f"import sys; sys.path.insert(0, {ROOT!r} + '/benchmarks'); import assembly_rate as a; "
@@ -201,7 +186,8 @@ def main(argv=None):
         if args.stages is not None:
             stages = _run(ROOT, "miura", args.stages, args.repeat, True, "_stages")
             stages.update(level=args.stages, design="miura", version="new-numba")
-    doc = {"machine": _machine(), "old_commit": OLD_COMMIT, "command": "PYTHONPATH=. python3 benchmarks/assembly_rate.py "
+    doc = {"machine": describe("numpy", "scipy", "numba"),
+           "old_commit": OLD_COMMIT, "command": "PYTHONPATH=. python3 benchmarks/assembly_rate.py "
            + " ".join(argv if argv is not None else sys.argv[1:]), "results": results}
     if args.stages is not None:
         doc["stages"] = stages

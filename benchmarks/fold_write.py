@@ -35,7 +35,6 @@ import contextlib
 import json
 import os
 import pathlib
-import platform
 import shutil
 import sys
 import tempfile
@@ -43,6 +42,7 @@ import time
 
 import numpy as np
 import orjson
+from machine import describe
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 if "--tree" in sys.argv[:-1]:  # before the imports below: time another checkout's package (a baseline)
@@ -235,17 +235,6 @@ def run(designs, levels, old_max, repeat):
     return rows
 
 
-def machine():
-    info = {"python": platform.python_version(), "numpy": np.__version__, "orjson": orjson.__version__,
-            "cpus": os.cpu_count(), "processor": platform.processor() or platform.machine()}
-    try:
-        with open("/proc/cpuinfo") as fh:
-            info["cpu"] = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return info
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--designs", nargs="+", default=["eggbox", "miura"], help="default: %(default)s")
@@ -255,7 +244,8 @@ def main(argv=None):
     parser.add_argument("--tree", default=None, help="import origami_sym from this checkout (default: this one)")
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
-    result = {"machine": machine(), "tree": str(ROOT), "rows": run(args.designs, args.levels, args.old_max, args.repeat)}
+    result = {"machine": describe("numpy", "orjson"),
+              "tree": str(ROOT), "rows": run(args.designs, args.levels, args.old_max, args.repeat)}
     print(f"tree {ROOT}\n| design | level | vertices | recovery wall / CPU s | file wall / CPU s | file / recovery (CPU) | "
           "set wall / CPU s | set / recovery | load (1, 5, 15 min) before -> after |\n|---|---|---|---|---|---|---|---|---|")
     for r in result["rows"]:

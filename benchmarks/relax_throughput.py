@@ -25,16 +25,18 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import resource
 import subprocess
 import sys
 import time
 
 import numpy as np
+from machine import describe
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+
+LIBRARIES = ("numpy", "scipy", "cvxopt", "numba")  # recorded with the machine
 
 def _setup(level):
     from origami_sym.barhinge.energy import BarHingeModel
@@ -247,22 +249,6 @@ def solve(level, lbfgs_cap, solver, lbfgs):
     print(json.dumps(result))
 
 
-def machine():
-    info = {"python": sys.version.split()[0], "platform": platform.platform(), "cpu_count": os.cpu_count()}
-    try:
-        with open("/proc/cpuinfo") as fh:
-            info["cpu"] = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
-        with open("/proc/meminfo") as fh:
-            info["memory"] = fh.readline().split(":", 1)[1].strip()
-    except (OSError, StopIteration):
-        pass
-    import numpy
-    import scipy
-
-    info["numpy"], info["scipy"] = numpy.__version__, scipy.__version__
-    return info
-
-
 def _fit(points):
     """Exponent of time ~ dofs^p by least squares over ``points`` [(dofs, seconds)], and per step."""
     d, t = np.log([p[0] for p in points]), np.log([p[1] for p in points])
@@ -369,14 +355,15 @@ def main(argv=None):
         extra = ["--lbfgs"] if solver == args.solver and k in args.lbfgs_levels else []
         solves.append(_run(["--solve", k, "--lbfgs-cap", args.lbfgs_cap, "--solver", solver, *extra]))
         print(json.dumps(solves[-1]), flush=True)
-    text = report(machine(), rates, linear, solves, (load0, os.getloadavg()[0]))
+    text = report(describe(*LIBRARIES), rates, linear, solves, (load0, os.getloadavg()[0]))
     print(text)
     if args.out:
         from origami_sym.outputs import atomic_write_text
 
         atomic_write_text(args.out, text + "\n")
         atomic_write_text(os.path.splitext(args.out)[0] + ".json",
-                          json.dumps({"machine": machine(), "rates": rates, "linear": linear, "solves": solves}, indent=1))
+                          json.dumps({"machine": describe(*LIBRARIES), "rates": rates, "linear": linear,
+                                      "solves": solves}, indent=1))
     return 0
 
 

@@ -29,12 +29,13 @@ import argparse
 import json
 import os
 import pathlib
-import platform
 import resource
 import subprocess
 import sys
 import tempfile
 import time
+
+from machine import describe
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "results" / "soft_mode_time.json"
@@ -93,23 +94,6 @@ run(warm, out / "warm")
 result["cold"], result["warm"] = cold, warm
 print(json.dumps(result))
 """
-
-
-def machine() -> dict:
-    info = {"platform": platform.platform(), "python": platform.python_version(), "cpus": os.cpu_count()}
-    try:
-        with open("/proc/cpuinfo", encoding="ascii", errors="replace") as fh:
-            info["cpu"] = next((line.split(":", 1)[1].strip() for line in fh if line.startswith("model name")), "?")
-    except OSError:
-        info["cpu"] = "?"
-    import matplotlib
-    import numpy
-    import scipy
-    import sympy
-
-    info.update(numpy=numpy.__version__, scipy=scipy.__version__, matplotlib=matplotlib.__version__,
-                sympy=sympy.__version__)
-    return info
 
 
 #: bytecode as an installed package has it (pip writes .pyc files at install time): a private
@@ -253,7 +237,8 @@ def main(argv=None):
     trees = {"this": ROOT}
     if args.baseline is not None:
         trees = {"baseline": args.baseline.resolve(), "this": ROOT}
-    results = {"machine": machine(), "load_before": os.getloadavg(), "designs": args.only, "repeat": args.repeat,
+    results = {"machine": describe("numpy", "scipy", "matplotlib", "sympy"), "load_before": os.getloadavg(),
+               "designs": args.only, "repeat": args.repeat,
                "target_s": TARGET_S, "bytecode_cached": BYTECODE, "trees": {}}
     results["trees"] = measure(trees, args.only, args.repeat)
     results["load_after"] = os.getloadavg()

@@ -307,7 +307,7 @@ def test_one_scene_file_drives_both_models(tmp_path):
                                                                        for c in ref.clamps]
     f.write_text('kind = "bend"\n')  # no angle: relax's default in both
     assert relax_scene(f)[0].angle == load_scene_file(f).angle == 0.2
-    for text, match in (('kind = "bend"\n[[clamp]]\nside = "left"\n', "not both"),
+    for text, match in (('kind = "bend"\n[[clamp]]\nside = "left"\n', "clamps its own sides"),
                         ('kind = "shear"\n', "kind must be one of"),
                         ('angle = 0.1\n[[clamp]]\nside = "left"\n', "angle needs kind"),
                         ('[[clamp]]\nside = "left"\n[[moment]]\nside = "right"\n', "pattern vertices")):

@@ -355,7 +355,7 @@ def load_scene_file(path):
         settings["fold_convention"] = model["fold_convention"]
     clamps = data.get("clamp", [])
     forces = data.get("force", [])
-    kind = _file_kind(data)
+    kind = file_kind(data)
     if kind is None and (not isinstance(clamps, list) or not clamps):
         raise SceneError("a scene file needs at least one [[clamp]] table (otherwise every rigid motion is free)")
     for k, c in enumerate(clamps):
@@ -391,19 +391,20 @@ def load_scene_file(path):
     return ScenePlan("file", 0.0, clamps, forces, steps, moments), settings
 
 
-def _file_kind(data):
-    """``kind = bend | twist | stretch`` of a scene file (None: the file's own [[clamp]] tables)."""
+def file_kind(data, error=SceneError):
+    """``kind = bend | twist | stretch`` of a scene file (None: the file's own [[clamp]] tables);
+    the plate reads it alike (``error``: its error class)."""
     kind = data.get("kind")
     if kind is None:
         if "angle" in data:
-            raise SceneError("angle needs kind = bend | twist | stretch (the file's [[clamp]] tables carry their own motions)")
+            raise error("angle needs kind = bend | twist | stretch (the file's [[clamp]] tables carry their own motions)")
         return None
     if not isinstance(kind, str) or kind not in BUILTIN:
-        raise SceneError(f"kind must be one of {', '.join(BUILTIN)}, got {kind!r}")
+        raise error(f"kind must be one of {', '.join(BUILTIN)}, got {kind!r}")
     if "clamp" in data:
-        raise SceneError(f"kind = {kind!r} clamps its own sides: drop the [[clamp]] tables (or drop kind)")
+        raise error(f"kind = {kind!r} clamps its own sides: drop the [[clamp]] tables (or drop kind)")
     return kind
 
 
-__all__ = ["BUILTIN", "DEFAULT_ANGLE", "ScenePlan", "bend", "lattice_axes", "load_scene_file", "stretch",
+__all__ = ["BUILTIN", "DEFAULT_ANGLE", "ScenePlan", "bend", "file_kind", "lattice_axes", "load_scene_file", "stretch",
            "stretch_translation", "twist"]

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from origami_sym.equilibrium.scene import DEFAULT_ANGLE as FILE_DEFAULT_ANGLE
-from origami_sym.equilibrium.scene import SCENE_MODEL_KEYS, check_keys, finite_number, read_toml, vector3
+from origami_sym.equilibrium.scene import SCENE_MODEL_KEYS, check_keys, file_kind, finite_number, read_toml, vector3
 from origami_sym.errors import PlateError
 
 BUILTIN = ("bend", "twist", "stretch", "recovery")
@@ -132,7 +132,7 @@ def load_scene_file(path):
         settings["fold_energy_scale"] = scale
     if data.get("moment"):
         raise PlateError("[[moment]] tables load pattern vertices, which the plate does not have")
-    kind = _file_kind(data)
+    kind = file_kind(data, PlateError)
     # a file's kind without an angle takes relax's default, so that one file moves both models alike
     angle = data.get("angle", FILE_DEFAULT_ANGLE.get(kind))
     clamps = builtin(kind, angle).clamps if kind is not None else []
@@ -177,26 +177,3 @@ def load_scene_file(path):
         return Scene(kind, builtin(kind, angle).angle, clamps, body, settings)
     return Scene("file", 0.0, clamps, body, settings)
 
-
-def _file_kind(data):
-    """``kind = bend | twist | stretch`` of a scene file, as relax reads it (None: the file's own
-    [[clamp]] tables)."""
-    kind = data.get("kind")
-    if kind is None:
-        if "angle" in data:
-            raise PlateError("angle needs kind = bend | twist | stretch (the file's [[clamp]] tables carry their own motions)")
-        return None
-    if not isinstance(kind, str) or kind not in DEFAULT_ANGLE:
-        raise PlateError(f"kind must be one of {', '.join(DEFAULT_ANGLE)}, got {kind!r}")
-    if data.get("clamp"):
-        raise PlateError(f"kind = {kind!r} sets the clamps itself; give kind or [[clamp]] tables, not both")
-    return kind
-
-
-def resolve(scene, angle=None, mode="bend"):
-    """A Scene from a built-in name, a .toml path or a Scene."""
-    if isinstance(scene, Scene):
-        return scene
-    if isinstance(scene, (str, pathlib.Path)) and str(scene).endswith(".toml"):
-        return load_scene_file(scene)
-    return builtin(str(scene), angle, mode)

@@ -177,3 +177,12 @@ def load_scene_file(path):
         return Scene(kind, builtin(kind, angle).angle, clamps, body, settings)
     return Scene("file", 0.0, clamps, body, settings)
 
+
+
+def resolve(scene, angle=None, mode="bend"):
+    """A Scene from a built-in name, a .toml path or a Scene."""
+    if isinstance(scene, Scene):
+        return scene
+    if isinstance(scene, (str, pathlib.Path)) and str(scene).endswith(".toml"):
+        return load_scene_file(scene)
+    return builtin(str(scene), angle, mode)

@@ -50,13 +50,8 @@ def scatter_add(slots, values, n):
     """sum of ``values`` (n_el, k) into ``n`` bins by ``slots`` (n_el, k): np.bincount over the
     flattened arrays, or the same loop compiled by numba when available (no flattening copy of
     strided element arrays; the same order of additions, so the same sums bit for bit)."""
-    if not _COMPILED_SCATTER:
-        _COMPILED_SCATTER.append(kernels.jit(_scatter_loop))
-    loop = _COMPILED_SCATTER[0]
-    if loop is None:
-        return np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), n)
     out = np.zeros(n)
-    loop(slots, values, out)
+    _accumulate(slots, values, out)
     return out
 
 
@@ -281,10 +276,11 @@ def _accumulate(slots, values, out):
     """out += the sums of ``values`` (n_el, k) by dof ``slots`` (n_el, k) (see :func:`scatter_add`)."""
     if not _COMPILED_SCATTER:
         _COMPILED_SCATTER.append(kernels.jit(_scatter_loop))
-    if _COMPILED_SCATTER[0] is None:
+    loop = _COMPILED_SCATTER[0]
+    if loop is None:
         out += np.bincount(slots.ravel(), np.ascontiguousarray(values).ravel(), len(out))
     else:
-        _COMPILED_SCATTER[0](slots, values, out)
+        loop(slots, values, out)
 
 
 __all__ = ["CONVENTIONS", "System", "scatter_add"]

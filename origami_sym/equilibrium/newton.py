@@ -114,14 +114,18 @@ class _Problem:
         return sum(E) - work, E
 
 
+def _descends(g, dx):
+    """dx is finite and a descent direction for the gradient g (beyond round-off of g.dx)."""
+    return bool(np.all(np.isfinite(dx)) and float(g @ dx) < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx))
+
+
 def _direction(dscale, g, mu_start, factorization):
     """Newton direction from the Hessian loaded into ``factorization``; dscale = mean |diag H|."""
     mu = mu_start
     for _ in range(40):
         try:
             dx = -factorization.solve(None, mu, g)
-            gd = float(g @ dx)
-            if np.all(np.isfinite(dx)) and gd < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
+            if _descends(g, dx):
                 return dx, mu
         except ArithmeticError:  # singular, or not positive definite (Cholesky)
             pass
@@ -198,7 +202,7 @@ def newton(system, y0, forces=None, options=None, callback=None):
         clock = time.perf_counter()
         if chord:
             dx = -factorization.solve(None, mu, g)  # the factor of an earlier iterate's Hessian: no factorization
-            if np.all(np.isfinite(dx)) and float(g @ dx) < -1e-12 * np.linalg.norm(g) * np.linalg.norm(dx):
+            if _descends(g, dx):
                 history[-1]["chord"] = True
             else:  # not a descent direction: a Newton step after all
                 E, g, gn, floor, dscale = assemble()

@@ -27,7 +27,7 @@ horizontal crease, gamma_ij from panel (i, j) to panel (i-1, j) about the vertic
 stable atan2 form of origami_sym.barhinge.energy (the printed arcsin agrees below pi/2).
 
 The Newton solve needs W, dW/dphi and d2W/dphi2 in the plate's variable phi (theta = theta(phi),
-origami_sym.plate.moduli): a Chebyshev interpolant of W(theta(phi)) of degree ``DEGREE`` on the
+origami_sym.plate.moduli): a Chebyshev interpolant of W(theta(phi)) (moduli.PhiInterpolant) on the
 trust interval in phi, differentiated spectrally - the same construction as the plate moduli.
 """
 
@@ -36,8 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from origami_sym.errors import PlateError
-
-DEGREE = 96
+from origami_sym.plate.moduli import PhiInterpolant
 
 # vertex type (a, b) -> (horizontal crease, vertical crease, own panel, panel (i, j-1), panel (i-1, j)),
 # creases as (index into t, sign), panels as variant index 0..3 (P1..P4)
@@ -92,7 +91,7 @@ class FoldEnergy:
         self.cell_area = float(np.linalg.norm(np.cross(t_r[0] - t_r[2], t_r[1] - t_r[3])))
         self.beta0, self.gamma0 = cell_fold_angles(t_r)
         self._weights = self.areas[[spec[2] for spec in _VERTEX_TYPES.values()]] / self.cell_area
-        self._cheb = None
+        self._interpolant = None
 
     def __call__(self, theta):
         """W_fold at theta (any shape, inside the mechanism interval), from the mechanism directly."""
@@ -106,21 +105,12 @@ class FoldEnergy:
     # -- the interpolant in phi (for the Newton solve) ----------------------------------------------
     def fit(self, moduli):
         """Chebyshev interpolant of W(theta(phi)) on the trust interval of ``moduli`` (PlateModuli)."""
-        a, b = moduli.phi_trust
-        k = np.arange(DEGREE + 1)
-        x = np.cos(np.pi * (k + 0.5) / (DEGREE + 1))
-        W = self(moduli.theta_of_phi(0.5 * (a + b) + 0.5 * (b - a) * x)[0])
-        coef = np.polynomial.chebyshev.chebfit(x, W, DEGREE)
-        scale = 2.0 / (b - a)
-        self._cheb = ((a, b), coef, np.polynomial.chebyshev.chebder(coef) * scale,
-                      np.polynomial.chebyshev.chebder(coef, 2) * scale ** 2)
-        self.tail = float(np.max(np.abs(coef[-4:])) / max(np.max(np.abs(coef)), 1e-300))
+        self._interpolant = PhiInterpolant(moduli.phi_trust, lambda phi: self(moduli.theta_of_phi(phi)[0]))
+        self.tail = self._interpolant.tail
         return self
 
     def phi_jets(self, phi):
         """W, dW/dphi, d2W/dphi2 at phi (any shape) from the interpolant of :meth:`fit`."""
-        if self._cheb is None:
+        if self._interpolant is None:
             raise PlateError("FoldEnergy.phi_jets needs fit(moduli) first")
-        (a, b), *coefs = self._cheb
-        x = np.clip((2 * np.asarray(phi, dtype=float) - (a + b)) / (b - a), -1.0, 1.0)
-        return tuple(np.polynomial.chebyshev.chebval(x, c) for c in coefs)
+        return tuple(self._interpolant(phi))

@@ -83,6 +83,29 @@ def _numeric_values(coeffs, theta):
     return KK, _metric(U0, u, v), cpl
 
 
+
+class PhiInterpolant:
+    """A function of phi on ``interval`` = (a, b) by its Chebyshev interpolant of degree ``DEGREE``
+    (first-kind points; ``f`` maps an array of phi to values (n,) or (n, m)), with the first and
+    second phi-derivatives differentiated spectrally. Used for the moduli and the folding energy."""
+
+    def __init__(self, interval, f):
+        a, b = self.interval = interval
+        k = np.arange(DEGREE + 1)
+        x = np.cos(np.pi * (k + 0.5) / (DEGREE + 1))  # Chebyshev points of the first kind
+        coef = np.polynomial.chebyshev.chebfit(x, f(0.5 * (a + b) + 0.5 * (b - a) * x), DEGREE)
+        scale = 2.0 / (b - a)
+        self.coefficients = (coef, np.polynomial.chebyshev.chebder(coef) * scale,
+                             np.polynomial.chebyshev.chebder(coef, 2) * scale ** 2)
+        # relative size of the last coefficients: the interpolant's resolution
+        self.tail = float(np.max(np.abs(coef[-4:])) / max(np.max(np.abs(coef)), 1e-300))
+
+    def __call__(self, phi, orders=3):
+        """[value, d/dphi, d2/dphi2][:orders] at phi (any shape; clipped to the interval)."""
+        a, b = self.interval
+        x = np.clip((2 * np.asarray(phi, dtype=float) - (a + b)) / (b - a), -1.0, 1.0)
+        return [np.polynomial.chebyshev.chebval(x, c) for c in self.coefficients[:orders]]
+
 class PlateModuli:
     """theta-jets of the plate coefficients for ``design`` (see the module docstring)."""
 
@@ -114,24 +137,20 @@ class PlateModuli:
     def _fit(self):
         a, b = (float(x) for x in self.phi_of_theta(np.array(self.trust)))
         self.phi_trust = (a, b)
-        k = np.arange(DEGREE + 1)
-        x = np.cos(np.pi * (k + 0.5) / (DEGREE + 1))  # Chebyshev points of the first kind
-        theta = self.theta_of_phi(0.5 * (a + b) + 0.5 * (b - a) * x)[0]
-        if self.module is not None:
-            KK, G, cpl = _generated_values(self.module, self.U0, theta)
-        else:
-            KK, G, cpl = _numeric_values(self.coeffs, theta)
-        values = np.concatenate([KK.reshape(len(theta), -1), G.reshape(len(theta), -1), cpl], axis=1)
-        coef = np.polynomial.chebyshev.chebfit(x, values, DEGREE)
-        scale = 2.0 / (b - a)
-        self._cheb = (coef, np.polynomial.chebyshev.chebder(coef) * scale,
-                      np.polynomial.chebyshev.chebder(coef, 2) * scale ** 2)
-        self.tail = float(np.max(np.abs(coef[-4:])) / np.max(np.abs(coef)))
+
+        def values(phi):
+            theta = self.theta_of_phi(phi)[0]
+            if self.module is not None:
+                KK, G, cpl = _generated_values(self.module, self.U0, theta)
+            else:
+                KK, G, cpl = _numeric_values(self.coeffs, theta)
+            return np.concatenate([KK.reshape(len(theta), -1), G.reshape(len(theta), -1), cpl], axis=1)
+
+        self._interpolant = PhiInterpolant(self.phi_trust, values)
+        self.tail = self._interpolant.tail
 
     def _cheb_eval(self, phi, orders=3):
-        a, b = self.phi_trust
-        x = np.clip((2 * phi - (a + b)) / (b - a), -1.0, 1.0)  # outside the trust interval: refused later
-        return [np.polynomial.chebyshev.chebval(x, c) for c in self._cheb[:orders]]
+        return self._interpolant(phi, orders)  # outside the trust interval: clipped here, refused later
 
     def _split(self, v):
         rest = v.shape[2:]

@@ -172,13 +172,11 @@ FOLD_BYTES_PER_VERTEX = 2048
 
 def available_memory() -> int:
     """Bytes this process may still allocate (MemAvailable, else physical memory)."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
+    from origami_sym.equilibrium.linear import available_memory as mem_available  # lazy: SciPy not at start-up
+
+    available = mem_available()
+    if available is not None:
+        return available
     try:
         return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES")
     except (ValueError, OSError, AttributeError):
